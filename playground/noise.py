@@ -122,8 +122,7 @@ class NoiseTextures:
 
         def volume(a: np.ndarray) -> moderngl.Texture3D:
             tex = ctx.texture3d(a.shape[2::-1], 4, a.tobytes())
-            tex.build_mipmaps()
-            tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+            tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
             tex.repeat_x = tex.repeat_y = tex.repeat_z = True
             return tex
 
