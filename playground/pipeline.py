@@ -229,7 +229,7 @@ class Renderer:
     def program(self, name: str, values: Mapping[str, Any], extra: Mapping[str, int] | None = None) -> moderngl.Program:
         """The linked program of a pass for these values' define set (compiled once, then cached).
 
-        ``extra``: the pipeline's own defines (the resolve pass's variants).
+        ``extra``: the pipeline's own defines (the resolve and present passes' variants).
         """
         return self.programs.get(self.glsl_root / VERTEX, self.glsl_root / FRAGMENTS[name],
                                  {**schema.defines(values), **(extra or {})})
@@ -316,13 +316,14 @@ class Renderer:
         if width < 1 or height < 1:
             raise PlaygroundError(f"--size {width}x{height}: width and height must be at least 1")
         self._prepare_noise(values)
-        programs = {name: self.program(name, values) for name in ("clouds", "present")}
+        scale = RENDER_SCALES[values["render_scale"]]
+        programs = {"clouds": self.program("clouds", values),
+                    "present": self.program("present", values, {"UPSAMPLE": int(scale > 1)})}
         uniforms = schema.uniforms(values)
 
         n = int(values["taa_frames"])
         k = int(frame) % n
         offset = tuple(float(v) for v in pixel_offsets(n)[k])
-        scale = RENDER_SCALES[values["render_scale"]]
         rsize = render_size(values, size)
         builtins = {"u_time": float(time), "u_frame": int(frame), "u_resolution": (float(width), float(height)),
                     "u_renderScale": float(scale), "u_taaFrames": n, "u_taaIndex": k, "u_pixelJitter": offset,

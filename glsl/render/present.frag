@@ -26,15 +26,20 @@ vec3 displayed(vec3 radiance) {
     return encodeSrgb(radiance);
 }
 
+// UPSAMPLE (set by the pipeline): 1 when the clouds pass is at half or quarter resolution.
+// A define, not a test of u_renderScale: a software rasteriser runs both sides of a branch.
 vec4 cloudsAt(vec2 fragCoord) {
-    if (u_renderScale == 1.0) return texelFetch(u_clouds, ivec2(fragCoord), 0);
-    vec2 pos = fragCoord / u_renderScale;
-#if UPSAMPLE_FILTER == UPSAMPLE_FILTER_EDGE_AWARE
-    return upsampleEdgeAware(u_clouds, pos);
-#elif UPSAMPLE_FILTER == UPSAMPLE_FILTER_CATMULL_ROM
-    return upsampleCatmullRom(u_clouds, pos);
+#if !UPSAMPLE
+    return texelFetch(u_clouds, ivec2(fragCoord), 0);
 #else
+    vec2 pos = fragCoord / u_renderScale;
+  #if UPSAMPLE_FILTER == UPSAMPLE_FILTER_EDGE_AWARE
+    return upsampleEdgeAware(u_clouds, pos);
+  #elif UPSAMPLE_FILTER == UPSAMPLE_FILTER_CATMULL_ROM
+    return upsampleCatmullRom(u_clouds, pos);
+  #else
     return upsampleBilinear(u_clouds, pos);
+  #endif
 #endif
 }
 
