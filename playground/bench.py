@@ -10,7 +10,8 @@ section 6), in the talk's order, each rung adding one optimisation to the last:
     the march stops once the transmittance falls below ``early_exit_transmittance``;
 ``skip-low-density``
     cheap density first, long steps through empty space, a step back on entering
-    cloud (``skip_empty``, ``skip_density``, ``empty_step_factor``);
+    cloud, and cheap samples in the light march beyond its first steps
+    (``skip_empty``, ``skip_density``, ``empty_step_factor``, ``light_detail_steps``);
 ``temporal-aa``
     the unified temporal anti-aliasing (``taa_frames``, ``blue_noise``), which
     allows long steps (``step_size``);
@@ -88,7 +89,7 @@ RUNGS: tuple[Rung, ...] = (
     Rung("reference", "short fixed steps, no optimisations"),
     Rung("early-exit", "stop below a transmittance", ("early_exit_transmittance",)),
     Rung("skip-low-density", "cheap density first, long steps through empty space",
-         ("skip_empty", "skip_density", "empty_step_factor")),
+         ("skip_empty", "skip_density", "empty_step_factor", "light_detail_steps")),
     Rung("temporal-aa", "N-frame window with blue-noise jitter, long steps", ("taa_frames", "blue_noise", "step_size")),
     Rung("variable-step", "steps grow with distance", ("step_growth",)),
     Rung("half-resolution", "clouds pass at half of each side", sets={"render_scale": "half"}),

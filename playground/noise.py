@@ -107,6 +107,11 @@ def detail_minimum(detail: np.ndarray) -> float:
     return max(0.0, float(fbm.min()) - 1e-4)
 
 
+def detail_mean(detail: np.ndarray) -> float:
+    """The mean of the detail noise's FBM over its volume (the erosion of a cheap light sample)."""
+    return float((detail[..., :3].astype(np.float64) / 255.0 @ np.array(DETAIL_FBM_WEIGHTS)).mean())
+
+
 @dataclass
 class NoiseTextures:
     """The GPU textures the cloud shader samples, all tiling (REPEAT) and trilinear."""
@@ -115,6 +120,7 @@ class NoiseTextures:
     detail: moderngl.Texture3D
     weather: moderngl.Texture
     detail_minimum: float  # the detail FBM's least value (see detail_minimum)
+    detail_mean: float     # its mean (see detail_mean)
 
     @classmethod
     def create(cls, ctx: moderngl.Context, values: Mapping[str, object]) -> "NoiseTextures":
@@ -129,7 +135,8 @@ class NoiseTextures:
         weather = ctx.texture(arrays["weather"].shape[1::-1], 4, arrays["weather"].tobytes())
         weather.filter = (moderngl.LINEAR, moderngl.LINEAR)
         weather.repeat_x = weather.repeat_y = True
-        return cls(volume(arrays["base"]), volume(arrays["detail"]), weather, detail_minimum(arrays["detail"]))
+        return cls(volume(arrays["base"]), volume(arrays["detail"]), weather,
+                   detail_minimum(arrays["detail"]), detail_mean(arrays["detail"]))
 
     def use(self, first_unit: int) -> dict[str, int]:
         """Bind to consecutive texture units; return sampler uniform name -> unit."""

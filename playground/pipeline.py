@@ -72,6 +72,7 @@ uniform int u_taaFrames;     // N, frames of the temporal window
 uniform int u_taaIndex;      // k = frame mod N, this frame's place in the window
 uniform vec2 u_pixelJitter;  // the k-th N-rooks offset inside the pixel [render px]
 uniform float u_detailMinimum; // least value of the detail noise's FBM (bounds its erosion)
+uniform float u_detailMean;    // its mean (erodes the light march's cheap samples)
 """
 
 
@@ -327,7 +328,7 @@ class Renderer:
         rsize = render_size(values, size)
         builtins = {"u_time": float(time), "u_frame": int(frame), "u_resolution": (float(width), float(height)),
                     "u_renderScale": float(scale), "u_taaFrames": n, "u_taaIndex": k, "u_pixelJitter": offset,
-                    "u_detailMinimum": self._noise.detail_minimum}
+                    "u_detailMinimum": self._noise.detail_minimum, "u_detailMean": self._noise.detail_mean}
 
         # The history: reset on a change of what the frames hold, or of the camera without reprojection.
         slots = self._window(n, rsize)

@@ -228,6 +228,9 @@ PARAMS: tuple[Param, ...] = (
     _p("skip_density", "float", 0.02, "march",
        "Skip samples that are at most this dense, judged by the cheap density (an upper bound; 0 skips only empty space).",
        0.0, 1.0, requires={"skip_empty": (True,)}),
+    _p("light_detail_steps", "int", 1, "march",
+       "Steps of the march toward the sun, nearest the sample first, that read the detail noise; the farther ones "
+       "erode by its mean (Schneider's cheap light samples).", 0, 32, requires={"skip_empty": (True,)}),
     _p("empty_step_factor", "float", 2.0, "march",
        "Length of a step through empty space, in primary steps (1: no long steps).", 1.0, 8.0,
        requires={"skip_empty": (True,)}),

@@ -13,7 +13,7 @@ import pytest
 
 from playground import bench, schema
 from playground.bench import rmse
-from playground.noise import NoiseTextures, bake_arrays, detail_minimum
+from playground.noise import NoiseTextures, bake_arrays, detail_mean, detail_minimum
 from playground.pipeline import Renderer, render_size
 from playground.probe import context, evaluate
 
@@ -42,14 +42,15 @@ def model():
     values = fast_values()
     ctx = context()
     noise = NoiseTextures.create(ctx, values)
-    dmin = detail_minimum(bake_arrays(ctx, values)["detail"])
-    yield values, noise, dmin
+    detail = bake_arrays(ctx, values)["detail"]
+    yield values, noise, (detail_minimum(detail), detail_mean(detail))
     noise.release()
 
 
-def probe_march(expression, model, includes=("render/march.glsl",), **inputs):
-    values, noise, dmin = model
-    uniforms = {**schema.uniforms(values), "u_time": 0.0, "u_detailMinimum": dmin}
+def probe_march(expression, model, includes=("render/march.glsl",), values=None, **inputs):
+    model_values, noise, (dmin, dmean) = model
+    uniforms = {**schema.uniforms(values or model_values), "u_time": 0.0, "u_detailMinimum": dmin,
+                "u_detailMean": dmean}
     textures = {"u_baseNoise": noise.base, "u_detailNoise": noise.detail, "u_weatherMap": noise.weather}
     try:
         return evaluate(expression, includes=list(includes), uniforms=uniforms, textures=textures, **inputs)
@@ -82,14 +83,57 @@ def test_the_cheap_density_bounds_the_full_density(model):
     assert np.mean(bound > 0) < 0.9  # and it is not trivially 1: it does rule space out
 
 
+SUN = "normalize(vec3(0.3, 0.8, -0.52))"
+
+
 def test_the_reference_light_march_is_the_model_light_march(model):
+    # With every light step detailed, the optimised light march is the reference's.
     pts = layer_points(model[0], n=6000, seed=7)
-    sun = "vec3(0.3, 0.8, -0.52)"
-    want = probe_march(f"marchOpticalDepth(vec3(x, y, z), normalize({sun}))", model,
-                       includes=("render/march.glsl", "lighting/light_march.glsl"), **pts)
-    got = probe_march(f"referenceOpticalDepth(vec3(x, y, z), normalize({sun}))", model, **pts)
+    values = schema.override(model[0], {"light_detail_steps": 32}, "test")
+    want = probe_march(f"marchOpticalDepth(vec3(x, y, z), {SUN})", model,
+                       includes=("render/march.glsl", "lighting/light_march.glsl"), values=values, **pts)
+    got = probe_march(f"referenceOpticalDepth(vec3(x, y, z), {SUN})", model, values=values, **pts)
     assert (want > 0).sum() > 100
     np.testing.assert_allclose(got, want, rtol=1e-5, atol=1e-6)
+
+
+def test_the_cheap_light_samples_erode_by_the_detail_mean(model):
+    # The first light_detail_steps samples read the detail noise, the rest erode by its mean:
+    # the march equals that sum, taken here sample by sample in numpy.
+    values = schema.override(model[0], {"light_detail_steps": 1}, "test")
+    pts = layer_points(values, n=3000, seed=8)
+    steps, length = int(values["light_steps"]), float(values["light_march_length"])
+    sigma_t = float(values["sigma_s"] + values["sigma_a"])
+    sun = np.array([0.3, 0.8, -0.52]) / np.linalg.norm([0.3, 0.8, -0.52])
+    ds = length / steps
+    want = np.zeros(len(pts["x"]))
+    for j in range(steps):
+        q = {k: pts[k] + sun[i] * (j + 0.5) * ds for i, k in enumerate("xyz")}
+        fn = "cloudDensity" if j == 0 else "cheapCloudDensity"
+        want += probe_march(f"{fn}(vec3(x, y, z))", model, values=values, **q) * sigma_t * ds
+    got = probe_march(f"marchOpticalDepth(vec3(x, y, z), {SUN})", model,
+                      includes=("render/march.glsl", "lighting/light_march.glsl"), values=values, **pts)
+    assert (want > 0).sum() > 100
+    # (float32 positions near a steep edge of the profile move a few samples by up to 1 %)
+    np.testing.assert_allclose(got, want, rtol=2e-2, atol=1e-4)
+    detailed = probe_march(f"referenceOpticalDepth(vec3(x, y, z), {SUN})", model, values=values, **pts)
+    lit = want > 0
+    assert np.mean(np.abs(detailed - want)[lit] > 0.05 * want[lit]) > 0.1  # the cheap samples do differ
+    # and a cheap sample is the model's erosion with the mean in place of the detail
+    base = probe_march("baseDensity(vec3(x, y, z), dimensionalProfile(vec3(x, y, z)))", model, values=values, **pts)
+    cheap = probe_march("cheapCloudDensity(vec3(x, y, z))", model, values=values, **pts)
+    e, mean = float(values["erosion"]), model[2][1]
+    expected = np.clip((base - e * mean) / (1.0 - e * mean), 0.0, 1.0) * float(values["density_multiplier"])
+    np.testing.assert_allclose(cheap, np.where(base > 0, expected, 0.0), atol=2e-6)
+
+
+def test_the_detail_mean_is_the_mean_the_shader_samples(model):
+    # Trilinear samples at random points average to the volume's mean FBM.
+    rng = np.random.default_rng(9)
+    pts = {k: rng.uniform(-50000, 50000, 20000) for k in "xyz"}
+    sampled = probe_march("detailErosion(vec3(x, y, z))", model, **pts)
+    assert abs(sampled.mean() - model[2][1]) < 0.01
+    assert 0.05 < model[2][1] < 0.95
 
 
 def test_the_variable_step_grows_with_distance(model):
@@ -103,7 +147,8 @@ def test_the_variable_step_grows_with_distance(model):
 
 #: Short fixed steps and no temporal window, so that only the rung under test differs.
 PLAIN = dict(step_size=60.0, max_steps=2000, max_distance=30000.0, taa_frames=1, blue_noise=False,
-             step_growth=0.0, early_exit_transmittance=0.0, skip_empty=False, skip_density=0.0)
+             step_growth=0.0, early_exit_transmittance=0.0, skip_empty=False, skip_density=0.0,
+             light_detail_steps=32)
 
 
 def change(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
@@ -125,6 +170,9 @@ def test_early_exit_changes_the_image_by_less_than_a_bound(r, threshold, bound_r
     ({"empty_step_factor": 2.0}, 0.002, 4 / 255),
     ({"empty_step_factor": 4.0}, 0.005, 12 / 255),
     ({"empty_step_factor": 2.0, "skip_density": 0.05}, 0.002, 8 / 255),
+    # cheap light samples beyond the first (of light_steps 3): the light's transmittance only
+    ({"empty_step_factor": 1.0, "light_detail_steps": 1}, 0.003, 12 / 255),
+    ({"empty_step_factor": 1.0, "light_detail_steps": 0}, 0.008, 24 / 255),
 ])
 def test_skipping_low_density_changes_the_image_by_less_than_a_bound(r, changes, bound_rmse, bound_max):
     """Against the reference march (full density and lighting at every step)."""

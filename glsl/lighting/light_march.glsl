@@ -3,21 +3,30 @@
 //
 //   tau_sun(x) = sum_j sigma_t rho(x + (j + 1/2) ds l_sun) ds,   ds = length / steps
 //
+// With the ladder's optimisations (earlyOuts) the first u_lightDetailSteps samples,
+// nearest the lit point, erode by the detail noise and the farther ones by its mean:
+// Schneider's cheap light samples, one texture fetch fewer where the light has
+// already crossed some cloud. Two loops, so that no sample pays for both kinds.
+//
 // Reference: J. Fong et al., "Production Volume Rendering", SIGGRAPH 2017 course.
 
 #include "params.glsl"
 #include "../model/density.glsl"
 
-// earlyOuts: cloudDensity, which skips the noise where the profile is 0; without, referenceDensity,
-// which reads every map and noise at every sample (the optimisation ladder's reference).
+// earlyOuts: cloudDensity, which skips the noise where the profile is 0, and the cheap samples;
+// without, referenceDensity, which reads every map and noise at every sample (the optimisation
+// ladder's reference).
 float marchOpticalDepth(vec3 p, vec3 sunDir, bool earlyOuts) {
     float ds = u_lightMarchLength / float(u_lightSteps);
     float sigmaT = u_sigmaS + u_sigmaA;
+    int detailed = earlyOuts ? min(u_lightDetailSteps, u_lightSteps) : u_lightSteps;
     float tau = 0.0;
-    for (int j = 0; j < u_lightSteps; ++j) {
+    for (int j = 0; j < detailed; ++j) {
         vec3 q = p + sunDir * ((float(j) + 0.5) * ds);
         tau += (earlyOuts ? cloudDensity(q) : referenceDensity(q)) * sigmaT * ds;
     }
+    for (int j = detailed; j < u_lightSteps; ++j)
+        tau += cheapCloudDensity(p + sunDir * ((float(j) + 0.5) * ds)) * sigmaT * ds;
     return tau;
 }
 

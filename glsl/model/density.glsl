@@ -54,6 +54,15 @@ float cloudDensity(vec3 p) {
     return cloudDensity(p, dimensionalProfile(p));
 }
 
+// cloudDensity with the detail noise's mean (u_detailMean) in place of the detail noise:
+// one texture fetch fewer, for samples whose small-scale shape matters little.
+float cheapCloudDensity(vec3 p) {
+    float dp = dimensionalProfile(p);
+    if (dp <= 0.0) return 0.0;
+    float density = saturate(baseShape(p) - (1.0 - dp));
+    return saturate(remap(density, u_erosion * u_detailMean, 1.0, 0.0, 1.0)) * u_densityMultiplier;
+}
+
 // cloudDensity(p) with no early-out: every map and noise is read at every sample
 // (the optimisation ladder's reference, render/march.glsl).
 float referenceDensity(vec3 p) {
