@@ -73,7 +73,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     bench = sub.add_parser("bench", help="time each rung of the optimisation ladder")
     _add_scene_options(bench)
-    bench.add_argument("--size", default="320x180", help="render size WxH (default 320x180)")
+    bench.add_argument("--size", default="640x360", help="render size WxH (default 640x360)")
     bench.add_argument("--json", metavar="FILE", help="write the table as JSON")
     bench.add_argument("--out-dir", default="out/bench", help="folder for each rung's image (default out/bench)")
     bench.add_argument("--frames", type=int, default=5, help="timed frames per rung after warm-up (default 5)")
