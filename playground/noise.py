@@ -97,19 +97,23 @@ def _equalized(weather: np.ndarray) -> np.ndarray:
 DETAIL_FBM_WEIGHTS = (0.625, 0.25, 0.125)
 
 
+def detail_fbm(detail: np.ndarray) -> np.ndarray:
+    """The detail noise's FBM at every texel of the baked (z, y, x, 4) uint8 volume, as the shader reads it."""
+    return detail[..., :3].astype(np.float64) / 255.0 @ np.array(DETAIL_FBM_WEIGHTS)
+
+
 def detail_minimum(detail: np.ndarray) -> float:
     """The least value the detail noise's FBM takes: trilinear filtering only mixes texels.
 
     ``detail`` is the baked (z, y, x, 4) uint8 volume. The result is rounded down a
     little so that float rounding in the shader never makes the bound too tight.
     """
-    fbm = detail[..., :3].astype(np.float64) / 255.0 @ np.array(DETAIL_FBM_WEIGHTS)
-    return max(0.0, float(fbm.min()) - 1e-4)
+    return max(0.0, float(detail_fbm(detail).min()) - 1e-4)
 
 
 def detail_mean(detail: np.ndarray) -> float:
     """The mean of the detail noise's FBM over its volume (the erosion of a cheap light sample)."""
-    return float((detail[..., :3].astype(np.float64) / 255.0 @ np.array(DETAIL_FBM_WEIGHTS)).mean())
+    return float(detail_fbm(detail).mean())
 
 
 @dataclass
