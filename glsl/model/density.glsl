@@ -41,13 +41,23 @@ float detailErosion(vec3 p) {
 // Samples use mip level 0: the march's loop is non-uniform control flow, where implicit
 // derivatives (and so texture()'s automatic level) are undefined.
 
+// The talk's erosion of the base shape by the profile: saturate(N - (1 - dp)).
+float erodedBase(vec3 p, float dp) {
+    return saturate(baseShape(p) - (1.0 - dp));
+}
+
+// The final density from the eroded base and a detail value (the detail noise, or a
+// statistic of it): saturate(remap(base, e * detail, 1, 0, 1)) * multiplier.
+float erodeByDetail(float base, float detail) {
+    return saturate(remap(base, u_erosion * detail, 1.0, 0.0, 1.0)) * u_densityMultiplier;
+}
+
 // Density at p given its dimensional profile dp (0 outside the layer or where dp is 0).
 float cloudDensity(vec3 p, float dp) {
     if (dp <= 0.0) return 0.0;
-    float density = saturate(baseShape(p) - (1.0 - dp));
+    float density = erodedBase(p, dp);
     if (density <= 0.0) return 0.0;
-    density = saturate(remap(density, u_erosion * detailErosion(p), 1.0, 0.0, 1.0));
-    return density * u_densityMultiplier;
+    return erodeByDetail(density, detailErosion(p));
 }
 
 float cloudDensity(vec3 p) {
@@ -59,8 +69,7 @@ float cloudDensity(vec3 p) {
 float cheapCloudDensity(vec3 p) {
     float dp = dimensionalProfile(p);
     if (dp <= 0.0) return 0.0;
-    float density = saturate(baseShape(p) - (1.0 - dp));
-    return saturate(remap(density, u_erosion * u_detailMean, 1.0, 0.0, 1.0)) * u_densityMultiplier;
+    return erodeByDetail(erodedBase(p, dp), u_detailMean);
 }
 
 // cloudDensity(p) with no early-out: every map and noise is read at every sample
@@ -68,7 +77,5 @@ float cheapCloudDensity(vec3 p) {
 float referenceDensity(vec3 p) {
     vec4 weather = weatherAt(p.xz);
     float dp = coverageFromNoise(weather.r, u_coverage) * heightGradient(cloudTypeFromWeather(weather), layerFraction(p));
-    float base = saturate(baseShape(p) - (1.0 - dp));
-    float detail = detailErosion(p);
-    return saturate(remap(base, u_erosion * detail, 1.0, 0.0, 1.0)) * u_densityMultiplier;
+    return erodeByDetail(erodedBase(p, dp), detailErosion(p));
 }

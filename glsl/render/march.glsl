@@ -29,17 +29,17 @@ float stepLength(float t) {
 // The cheap density at p, given its dimensional profile dp: the base shape only.
 float baseDensity(vec3 p, float dp) {
     if (dp <= 0.0) return 0.0;
-    return saturate(baseShape(p) - (1.0 - dp));
+    return erodedBase(p, dp);
 }
 
 // An upper bound of the full density, from the base alone: the least detail erodes least.
 float densityBound(float base) {
-    return saturate(remap(base, u_erosion * u_detailMinimum, 1.0, 0.0, 1.0)) * u_densityMultiplier;
+    return erodeByDetail(base, u_detailMinimum);
 }
 
 // The full density from the base (where base > 0): the detail noise erodes it.
 float detailedDensity(vec3 p, float base) {
-    return saturate(remap(base, u_erosion * detailErosion(p), 1.0, 0.0, 1.0)) * u_densityMultiplier;
+    return erodeByDetail(base, detailErosion(p));
 }
 
 // marchOpticalDepth (lighting/light_march.glsl) with the reference's density.
