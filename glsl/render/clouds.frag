@@ -118,10 +118,9 @@ void main() {
     float t = segment.x;
     // Empty space and cloud are marched by two loops, one after the other, inside a loop
     // over the ray's spans of cloud, and every loop tests its exit in its header. A
-    // software rasteriser (llvmpipe) runs a loop body's every branch for its whole group
-    // of pixels, and skips a loop only when its header finds no pixel left in it: a lit
-    // loop that also took the empty steps would light each of them, and a break at the
-    // top of a body would still run the rest of that body once.
+    // software rasteriser (llvmpipe) runs a branch for its whole group of pixels whenever
+    // one pixel of the group takes it: one loop for both kinds of step would light every
+    // empty step of a group in which any pixel had found cloud.
 #if SKIP_EMPTY
     float steps = 0.0;   // steps taken, in step_size lengths: a longer step counts as those it spans
     float budget = float(u_maxSteps);

@@ -27,7 +27,8 @@ vec3 displayed(vec3 radiance) {
 }
 
 // UPSAMPLE (set by the pipeline): 1 when the clouds pass is at half or quarter resolution.
-// A define, not a test of u_renderScale: a software rasteriser runs both sides of a branch.
+// A define, not a test of u_renderScale: llvmpipe still paid for the upsample behind that
+// uniform test at full resolution (4.2 against 1.5 ms at 320x180).
 vec4 cloudsAt(vec2 fragCoord) {
 #if !UPSAMPLE
     return texelFetch(u_clouds, ivec2(fragCoord), 0);
