@@ -1,7 +1,7 @@
-"""The frame pipeline: clouds, then resolve, then present.
+"""The frame pipeline: an ordered list of passes (:mod:`playground.passes`).
 
 One :class:`Renderer` serves the window, the headless render, the benchmark and
-the tests. Each frame runs three fragment passes:
+the tests. The default frame (:func:`default_passes`) is:
 
 ``clouds``
     the ray march (``glsl/render/clouds.frag``) at the render resolution (the
@@ -18,16 +18,26 @@ the tests. Each frame runs three fragment passes:
     tone mapping and sRGB encoding (``glsl/render/present.frag``), into the
     output (an RGBA8 target headless, the window's framebuffer live).
 
+Look-up tables are passes declared ``cached``: they run again only when what
+they read changed. A new term is a GLSL file and one :class:`~playground.passes.Pass`
+in the list.
+
 The history (the window's frames) resets when a parameter that the clouds pass
 reads changes and when the size changes. When the camera moves the earlier frames
 are reprojected (:attr:`Renderer.reprojection`; off, a camera change resets it too). Parameters that only the present pass reads
 (exposure, tone mapping, the sky's colours) keep it.
+
+A rebuilt program is checked before it replaces the last good one
+(:meth:`Renderer.validate`): its uniforms must have the types the host sends,
+and, with :attr:`Renderer.frame_limit_s` set (the live window), a trial draw at
+a small size must not predict a frame slower than the limit.
 """
 
 from __future__ import annotations
 
 import logging
 import math
+import time as clock
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
@@ -39,13 +49,12 @@ from . import GLSL_ROOT, bluenoise, schema
 from .errors import PlaygroundError
 from .files import atomic_write
 from .noise import NoiseTextures
-from .shaders import ProgramCache
+from .passes import Pass, ProgramStates, Size, check_program, draw
+from .shaders import ProgramCache, ShaderError
 
 log = logging.getLogger(__name__)
 
-PASSES = ("clouds", "resolve", "present")
 VERTEX = "common/fullscreen.vert"
-FRAGMENTS = {name: f"render/{name}.frag" for name in PASSES}  # relative to the renderer's glsl_root
 
 #: Output pixels per clouds-pass pixel, along each side, for each ``render_scale``.
 RENDER_SCALES = {"full": 1, "half": 2, "quarter": 4}
@@ -59,7 +68,6 @@ _CAMERA = ("camera_position", "camera_target", "fov")
 _GLSL_NAMES = {p.name: p.glsl_name for p in schema.PARAMS}
 _CLOUDS_DEFINES = tuple(p.name for p in schema.PARAMS if p.kind == "define" and p.name not in _PRESENT_DEFINES)
 _BAKE = tuple(p.name for p in schema.PARAMS if p.kind == "bake")
-_UNSET = object()
 
 #: Built-in per-frame uniforms, declared beside the schema's in the generated params.glsl.
 BUILTINS = """
@@ -116,8 +124,86 @@ class _Slot:
 
 
 @dataclass
+class Frame:
+    """What the passes of one frame share: the values, sizes, uniforms and the textures published so far."""
+
+    values: Mapping[str, Any]
+    size: tuple[int, int]
+    render_size: tuple[int, int]
+    uniforms: dict[str, Any]
+    output: moderngl.Framebuffer
+    #: name -> texture, as published by the resources and the passes run so far
+    textures: dict[str, Any] = field(default_factory=dict)
+    #: name -> version of that texture (cached passes key on it)
+    versions: dict[str, int] = field(default_factory=dict)
+    #: the temporal window: this frame's slot, and per slot whether it is valid and whether it moved
+    slot: _Slot | None = None
+    slots: list[_Slot] = field(default_factory=list)
+    valid: list[bool] = field(default_factory=list)
+    moved: list[bool] = field(default_factory=list)
+    camera: tuple = ()
+
+
+class CloudsPass(Pass):
+    """The ray march, into this frame's slot of the temporal window (colour and depth)."""
+
+    def output(self, renderer: "Renderer", frame: Frame) -> moderngl.Framebuffer:
+        return frame.slot.fbo
+
+    def publish(self, frame: Frame, fbo: moderngl.Framebuffer) -> None:
+        frame.textures["clouds"], frame.textures["depth"] = fbo.color_attachments
+
+
+class ResolvePass(Pass):
+    """The unified temporal anti-aliasing: the window's frames, reprojected where the camera moved."""
+
+    def extra_defines(self, values: Mapping[str, Any], frame: Frame | None = None) -> dict[str, int]:
+        moved = frame is not None and any(frame.moved)
+        return {"TAA_FRAMES": int(values["taa_frames"]), "REPROJECT": int(moved)}
+
+    def extra_uniforms(self, renderer: "Renderer", frame: Frame, first_unit: int) -> dict[str, Any]:
+        n = len(frame.slots)
+        units = []
+        for i in range(MAX_TAA_FRAMES):
+            (frame.slots[i] if i < n else frame.slot).texture.use(first_unit + i)
+            units.append(first_unit + i)
+        pad = MAX_TAA_FRAMES - n
+        cams = [s.camera or frame.camera for s in frame.slots] + [frame.camera] * pad
+        return {
+            "u_frames": units, "u_current": frame.slots.index(frame.slot),
+            "u_valid": [int(v) for v in frame.valid] + [0] * pad,
+            "u_moved": [int(m) for m in frame.moved] + [0] * pad,
+            "u_anyMoved": any(frame.moved),
+            "u_slotPosition": [c[0] for c in cams],
+            "u_slotTarget": [c[1] for c in cams],
+            "u_slotFov": [float(c[2]) for c in cams],
+        }
+
+
+class PresentPass(Pass):
+    """Into the caller's output: the upsample, the sky, exposure, tone mapping, sRGB."""
+
+    def extra_defines(self, values: Mapping[str, Any], frame: Frame | None = None) -> dict[str, int]:
+        return {"UPSAMPLE": int(RENDER_SCALES[values["render_scale"]] > 1)}
+
+    def output(self, renderer: "Renderer", frame: Frame) -> moderngl.Framebuffer:
+        return frame.output
+
+
+def default_passes() -> list[Pass]:
+    """The frame, in order: clouds, resolve, present."""
+    noise = {"u_baseNoise": "noise.base", "u_detailNoise": "noise.detail", "u_weatherMap": "noise.weather"}
+    return [
+        CloudsPass("clouds", "render/clouds.frag", inputs={**noise, "u_blueNoiseTexture": "blue_noise"},
+                   size=Size.RENDER),
+        ResolvePass("resolve", "render/resolve.frag", inputs={"u_depth": "depth"}, size=Size.RENDER),
+        PresentPass("present", "render/present.frag", inputs={"u_clouds": "resolve"}, size=Size.OUTPUT, dtype="f1"),
+    ]
+
+
+@dataclass
 class Renderer:
-    """Renders frames from parameter values through the three passes.
+    """Renders frames from parameter values through the passes of :attr:`passes`.
 
     Parameters
     ----------
@@ -136,6 +222,8 @@ class Renderer:
     measure: bool = False
     glsl_root: Path = GLSL_ROOT
     programs: ProgramCache = field(init=False)
+    #: the frame: its passes, in order (default_passes())
+    passes: list[Pass] = field(default_factory=default_passes)
     #: pass -> GPU ms of the last frame by timer query, and "frame": their sum. On Mesa's
     #: llvmpipe a TIME_ELAPSED query restarts at each 64x64 tile it rasterises, so there
     #: it times about the last tile of a pass (playground/bench.py uses the wall clock).
@@ -149,8 +237,12 @@ class Renderer:
     #: reproject the window's earlier frames when the camera moves, so that a moving
     #: camera keeps its history (False: the history resets on any camera change)
     reprojection: bool = True
+    #: refuse a rebuilt program whose trial draw predicts a frame slower than this (seconds;
+    #: None: no trial). The live window sets it, so that a shader edit cannot freeze it.
+    frame_limit_s: float | None = None
     _noise: NoiseTextures | None = None
     _noise_key: dict | None = None
+    _noise_version: int = 0
     _blue_noise: moderngl.Texture | None = None
     _targets: dict[str, _Target] = field(default_factory=dict)
     _slots: list[_Slot] = field(default_factory=list)
@@ -159,16 +251,20 @@ class Renderer:
     _history_key: tuple | None = None
     _camera: tuple | None = None
     _calls: int = 0
-    _vaos: dict[int, moderngl.VertexArray] = field(default_factory=dict)  # id(program) -> its VAO
+    _states: ProgramStates = field(init=False)
     _queries: dict[str, moderngl.Query] = field(default_factory=dict)
     _reported: set = field(default_factory=set)
-    _sent: dict[int, tuple] = field(default_factory=dict)  # id(program) -> (program, uniform values last sent)
-    _clouds_uniforms: dict[int, tuple] = field(default_factory=dict)  # id(program) -> (program, names)
+    _last: Frame | None = None  # the last frame, for trial draws of rebuilt programs
+    _trial: _Target | None = None
 
     def __post_init__(self) -> None:
         self.glsl_root = Path(self.glsl_root)
         self.programs = ProgramCache(self.ctx, tuple(Path(r) for r in self.roots) + (self.glsl_root,),
-                                     virtual={"params.glsl": params_glsl()})
+                                     virtual={"params.glsl": params_glsl()}, validate=self.validate)
+        self._states = ProgramStates(self.ctx)
+
+    def pass_named(self, name: str) -> Pass:
+        return next(p for p in self.passes if p.name == name)
 
     # -- resources ------------------------------------------------------------------------------
     def _prepare_noise(self, values: Mapping[str, Any]) -> None:
@@ -178,6 +274,7 @@ class Renderer:
                 self._noise.release()
             self._noise = NoiseTextures.create(self.ctx, values)
             self._noise_key = key
+            self._noise_version += 1
         if self._blue_noise is None:
             b = bluenoise.blue_noise_textures(BLUE_NOISE_SIZE, 3)  # b1, b2, b3
             tex = self.ctx.texture((BLUE_NOISE_SIZE, BLUE_NOISE_SIZE), 3,
@@ -186,21 +283,33 @@ class Renderer:
             tex.repeat_x = tex.repeat_y = True
             self._blue_noise = tex
 
-    def _texture(self, size: tuple[int, int], components: int, dtype: str) -> moderngl.Texture:
+    def _resources(self) -> tuple[dict[str, Any], dict[str, int]]:
+        textures = {"noise.base": self._noise.base, "noise.detail": self._noise.detail,
+                    "noise.weather": self._noise.weather, "blue_noise": self._blue_noise}
+        return textures, {name: self._noise_version for name in textures}
+
+    def _texture(self, size: tuple[int, int], components: int, dtype: str,
+                 filter: int = moderngl.LINEAR, repeat_x: bool = False) -> moderngl.Texture:
         tex = self.ctx.texture(size, components, dtype=dtype)
-        tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
-        tex.repeat_x = tex.repeat_y = False
+        tex.filter = (filter, filter)
+        tex.repeat_x, tex.repeat_y = repeat_x, False
         return tex
 
-    def _target(self, name: str, size: tuple[int, int], components: int, dtype: str) -> _Target:
+    def target(self, name: str, size: tuple[int, int], components: int, dtype: str,
+               filter: int = moderngl.LINEAR, repeat_x: bool = False) -> moderngl.Framebuffer:
+        """The framebuffer of the named target, made anew when its size or format changes."""
         target = self._targets.get(name)
-        if target is None or target.texture.size != size:
+        if target is None or target.texture.size != size or target.texture.components != components \
+                or target.texture.dtype != dtype:
             if target is not None:
                 self._unbind()
                 target.release()
-            tex = self._texture(size, components, dtype)
+                for p in self.passes:
+                    if p.name == name:
+                        p.forget()
+            tex = self._texture(size, components, dtype, filter, repeat_x)
             target = self._targets[name] = _Target(tex, self.ctx.framebuffer([tex]))
-        return target
+        return target.fbo
 
     def _window(self, count: int, size: tuple[int, int]) -> list[_Slot]:
         """The window's slots, ``count`` of them at ``size`` (made anew, and so empty, on a change)."""
@@ -227,39 +336,59 @@ class Renderer:
             self._depth.release()
             self._depth = None
 
+    # -- programs ---------------------------------------------------------------------------------
+    def _fragment(self, name: str) -> Path:
+        return self.glsl_root / self.pass_named(name).fragment
+
     def program(self, name: str, values: Mapping[str, Any], extra: Mapping[str, int] | None = None) -> moderngl.Program:
-        """The linked program of a pass for these values' define set (compiled once, then cached).
+        """The linked program of the named pass for these values' define set (compiled once, then cached).
 
-        ``extra``: the pipeline's own defines (the resolve and present passes' variants).
+        ``extra``: the pass's own defines (default: those it gives for ``values``).
         """
-        return self.programs.get(self.glsl_root / VERTEX, self.glsl_root / FRAGMENTS[name],
-                                 {**schema.defines(values), **(extra or {})})
+        p = self.pass_named(name)
+        extra = p.extra_defines(values) if extra is None else extra
+        return self.programs.get(self.glsl_root / VERTEX, self.glsl_root / p.fragment,
+                                 {**schema.defines(values), **extra})
 
-    def _draw(self, program: moderngl.Program, uniforms: Mapping[str, Any]) -> None:
-        # Only the uniforms the linked program has, and only those whose value changed
-        # since this program last drew: most of a frame's uniforms never change.
-        # Keyed by the program object: a recompiled program may reuse a released one's GL name.
-        entry = self._sent.get(id(program))
-        if entry is None or entry[0] is not program:
-            entry = self._sent[id(program)] = (program, {})
-        sent = entry[1]
-        for name, value in uniforms.items():
-            if sent.get(name, _UNSET) == value:
-                continue
-            member = program.get(name, None)
-            if member is not None:
-                if isinstance(value, list):
-                    # The linker keeps only the part of a uniform array the shader reads.
-                    member.value = value[0] if member.array_length == 1 else value[:member.array_length]
-                else:
-                    member.value = value
-            sent[name] = value
-        vao = self._vaos.get(id(program))
-        if vao is None or vao.program is not program:
-            if vao is not None:
-                vao.release()
-            vao = self._vaos[id(program)] = self.ctx.vertex_array(program, [])
-        vao.render(moderngl.TRIANGLES, vertices=3)
+    def validate(self, key: tuple, program: moderngl.Program) -> None:
+        """Check a rebuilt program before it replaces the last good one (the ProgramCache calls it).
+
+        Raises :class:`ShaderError` when its uniforms do not have the types the last
+        frame sent, or when a trial draw at a small size predicts a frame slower than
+        :attr:`frame_limit_s`.
+        """
+        frame = self._last
+        if frame is None:
+            return
+        fragment = Path(key[1])
+        owner = next((p for p in self.passes if self.glsl_root / p.fragment == fragment), None)
+        if owner is None:
+            return
+        where = owner.where(self.glsl_root)
+        check_program(program, frame.uniforms, where)
+        if self.frame_limit_s is not None and owner.is_enabled(frame.values):
+            self._trial_draw(owner, program, frame, where)
+
+    def _trial_draw(self, owner: Pass, program: moderngl.Program, frame: Frame, where: str) -> None:
+        """Time one draw of ``program`` at 1/64 of its target's pixels (at least 8x8) and extrapolate."""
+
+        width, height = owner.target_size(frame)
+        trial = (max(8, width // 8), max(8, height // 8))
+        fbo = self.target("trial", trial, 4, "f4")
+        uniforms = self._bind_inputs(owner, frame)
+        fbo.use()
+        fbo.viewport = (0, 0, *trial)
+        # Twice: the first draw also pays the driver's deferred compile (llvmpipe compiles there).
+        for _ in range(2):
+            self.ctx.finish()
+            start = clock.perf_counter()
+            draw(self._states, program, {**frame.uniforms, **uniforms}, where)
+            self.ctx.finish()
+        seconds = (clock.perf_counter() - start) * (width * height) / (trial[0] * trial[1])
+        self._states.prune(self.programs.programs)
+        if seconds > self.frame_limit_s:
+            raise ShaderError(f"{where}: a frame would take about {seconds:.1f} s at {width}x{height} "
+                              f"(the limit is {self.frame_limit_s:g} s); kept the last good program")
 
     def _report_ignored(self, values: Mapping[str, Any], programs: list[moderngl.Program]) -> None:
         key = tuple(sorted(schema.defines(values).items()))
@@ -273,17 +402,18 @@ class Renderer:
                      ", ".join(f"{k}={v}" for k, v in key), ", ".join(ignored))
 
     # -- the temporal window -----------------------------------------------------------------------
+    def _uses(self, program: moderngl.Program) -> tuple[str, ...]:
+        """The schema's uniform parameters the program reads (once per program)."""
+        state = self._states.get(program)
+        if state.uses is None:
+            used = set(program)
+            state.uses = tuple(name for name, glsl in _GLSL_NAMES.items()
+                               if schema.BY_NAME[name].kind == "uniform" and glsl in used)
+        return state.uses
+
     def _key(self, values: Mapping[str, Any], clouds: moderngl.Program, size, rsize) -> tuple:
         """What the window's frames depend on, apart from the camera and the frame's place in it."""
-        cached = self._clouds_uniforms.get(id(clouds))
-        if cached is not None and cached[0] is clouds:
-            names = cached[1]
-        else:
-            used = set(clouds)
-            names = tuple(
-                name for name, glsl in _GLSL_NAMES.items()
-                if schema.BY_NAME[name].kind == "uniform" and glsl in used and name not in _CAMERA)
-            self._clouds_uniforms[id(clouds)] = (clouds, names)
+        names = tuple(name for name in self._uses(clouds) if name not in _CAMERA)
         uniforms = tuple(_hashable(values[name]) for name in names)
         defines = tuple(_hashable(values[name]) for name in _CLOUDS_DEFINES)
         bake = tuple(_hashable(values[name]) for name in _BAKE)
@@ -295,6 +425,25 @@ class Renderer:
             slot.call = None
             slot.camera = None
         self.history_resets += 1
+
+    def _advance_window(self, values: Mapping[str, Any], frame: Frame, k: int) -> None:
+        """Put this frame in slot k of the window, resetting the history where what it holds changed."""
+        n = int(values["taa_frames"])
+        slots = self._window(n, frame.render_size)
+        camera = tuple(_hashable(values[name]) for name in _CAMERA)
+        key = self._key(values, self.program("clouds", values), frame.size, frame.render_size)
+        reproject = self.reprojection and n > 1
+        if key != self._history_key or (camera != self._camera and not reproject):
+            self.reset_history()
+        self._history_key, self._camera = key, camera
+        self._calls += 1
+        slot = slots[k]
+        slot.camera, slot.call = camera, self._calls
+        self._current = k
+        frame.slot, frame.slots, frame.camera = slot, slots, camera
+        frame.valid = [s.call is not None and self._calls - s.call < n for s in slots]
+        frame.moved = [v and s.camera != camera for v, s in zip(frame.valid, slots)]
+        self.history_length = sum(frame.valid)
 
     # -- the frame -------------------------------------------------------------------------------
     def render(
@@ -316,12 +465,10 @@ class Renderer:
         width, height = size
         if width < 1 or height < 1:
             raise PlaygroundError(f"--size {width}x{height}: width and height must be at least 1")
+        if not math.isfinite(time):
+            raise PlaygroundError(f"time {time}: expected a finite number of seconds")
         self._prepare_noise(values)
         scale = RENDER_SCALES[values["render_scale"]]
-        programs = {"clouds": self.program("clouds", values),
-                    "present": self.program("present", values, {"UPSAMPLE": int(scale > 1)})}
-        uniforms = schema.uniforms(values)
-
         n = int(values["taa_frames"])
         k = int(frame) % n
         offset = tuple(float(v) for v in pixel_offsets(n)[k])
@@ -329,70 +476,60 @@ class Renderer:
         builtins = {"u_time": float(time), "u_frame": int(frame), "u_resolution": (float(width), float(height)),
                     "u_renderScale": float(scale), "u_taaFrames": n, "u_taaIndex": k, "u_pixelJitter": offset,
                     "u_detailMinimum": self._noise.detail_minimum, "u_detailMean": self._noise.detail_mean}
-
-        # The history: reset on a change of what the frames hold, or of the camera without reprojection.
-        slots = self._window(n, rsize)
-        camera = tuple(_hashable(values[name]) for name in _CAMERA)
-        key = self._key(values, programs["clouds"], size, rsize)
-        reproject = self.reprojection and n > 1
-        if key != self._history_key or (camera != self._camera and not reproject):
-            self.reset_history()
-        self._history_key, self._camera = key, camera
-        self._calls += 1
-        slot = slots[k]
-        slot.camera, slot.call = camera, self._calls
-        self._current = k
-        valid = [s.call is not None and self._calls - s.call < n for s in slots]
-        moved = [v and s.camera != camera for v, s in zip(valid, slots)]
-        programs["resolve"] = self.program("resolve", values, {"TAA_FRAMES": n, "REPROJECT": int(any(moved))})
-        self._report_ignored(values, list(programs.values()))
-        self.history_length = sum(valid)
+        if output is None:
+            output = self.target("output", size, 4, "f1")
+        textures, versions = self._resources()
+        state = Frame(values, tuple(size), rsize, {**schema.uniforms(values), **builtins}, output, textures, versions)
+        self._advance_window(values, state, k)
         self.jitter = (k, offset)
 
-        resolved = self._target("resolved", rsize, 4, "f4")
-        if output is None:
-            output = self._target("output", size, 4, "f1").fbo
+        self.ctx.disable(moderngl.BLEND | moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        ran: list[moderngl.Program] = []
+        self.timings = {}
+        for p in self.passes:
+            if p.is_enabled(values):
+                ran.append(self._run(p, state))
+        self._report_ignored(values, ran)
+        self._last = state
+        self._states.prune(self.programs.programs)
+        self._collect_timings()
+        return output
 
-        ctx = self.ctx
-        ctx.disable(moderngl.BLEND | moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+    def _bind_inputs(self, p: Pass, frame: Frame) -> dict[str, Any]:
+        """Bind the pass's inputs to texture units 0, 1, ...; return its sampler and extra uniforms."""
+        uniforms = {}
+        for unit, (sampler, source) in enumerate(p.inputs.items()):
+            texture = frame.textures.get(source)
+            if texture is None:
+                raise PlaygroundError(f"pass {p.name}: its input {sampler} reads {source!r}, "
+                                      "which no pass before it publishes")
+            texture.use(unit)
+            uniforms[sampler] = unit
+        return {**uniforms, **p.extra_uniforms(self, frame, len(p.inputs))}
+
+    def _run(self, p: Pass, frame: Frame) -> moderngl.Program:
+        program = self.programs.get(self.glsl_root / VERTEX, self.glsl_root / p.fragment,
+                                    {**schema.defines(frame.values), **p.extra_defines(frame.values, frame)})
+        fbo = p.output(self, frame)
+        if p.cached:
+            key = (id(program), tuple(_hashable(frame.values[n]) for n in self._uses(program)),
+                   tuple(frame.versions.get(s) for s in p.inputs.values()), fbo.size)
+            if not p.needs_run(key):
+                p.publish(frame, fbo)
+                frame.versions[p.name] = p.version
+                return program
+        uniforms = self._bind_inputs(p, frame)
         # Each pass binds its target before its timer query begins: a tiling rasteriser
         # (llvmpipe) bins the query's begin into the scene of the bound framebuffer, so a
         # query begun earlier would also time the tail of the previous pass.
-        slot.fbo.use()
-        slot.fbo.viewport = (0, 0, *rsize)
-        with self._timed("clouds"):
-            samplers = self._noise.use(0)
-            self._blue_noise.use(3)
-            self._draw(programs["clouds"], {**uniforms, **builtins, **samplers, "u_blueNoiseTexture": 3})
-
-        resolved.fbo.use()
-        resolved.fbo.viewport = (0, 0, *rsize)
-        with self._timed("resolve"):
-            units = []
-            for i in range(MAX_TAA_FRAMES):
-                (slots[i] if i < n else slot).texture.use(i)
-                units.append(i)
-            self._depth.use(MAX_TAA_FRAMES)
-            pad = MAX_TAA_FRAMES - n
-            cams = [s.camera or camera for s in slots] + [camera] * pad
-            self._draw(programs["resolve"], {
-                **uniforms, **builtins,
-                "u_frames": units, "u_depth": MAX_TAA_FRAMES, "u_current": k,
-                "u_valid": [int(v) for v in valid] + [0] * pad,
-                "u_moved": [int(m) for m in moved] + [0] * pad,
-                "u_anyMoved": any(moved),
-                "u_slotPosition": [c[0] for c in cams],
-                "u_slotTarget": [c[1] for c in cams],
-                "u_slotFov": [float(c[2]) for c in cams],
-            })
-
-        output.use()
-        output.viewport = (0, 0, width, height)
-        with self._timed("present"):
-            resolved.texture.use(0)
-            self._draw(programs["present"], {**uniforms, **builtins, "u_clouds": 0})
-        self._collect_timings()
-        return output
+        fbo.use()
+        fbo.viewport = (0, 0, *fbo.size)
+        with self._timed(p.name):
+            draw(self._states, program, {**frame.uniforms, **uniforms}, p.where(self.glsl_root))
+        p.ran(key if p.cached else None)
+        p.publish(frame, fbo)
+        frame.versions[p.name] = p.version
+        return program
 
     def render_converged(
         self,
@@ -413,12 +550,13 @@ class Renderer:
         query = self._queries.get(name)
         if query is None:
             query = self._queries[name] = self.ctx.query(time=True)
+        self.timings[name] = math.nan  # collected after the frame
         return query
 
     def _collect_timings(self) -> None:
         if self.measure:
-            self.timings = {name: self._queries[name].elapsed / 1e6 for name in PASSES}
-            self.timings["frame"] = sum(self.timings[name] for name in PASSES)
+            self.timings = {name: self._queries[name].elapsed / 1e6 for name in self.timings}
+            self.timings["frame"] = sum(self.timings.values())
 
     def read(self, fbo: moderngl.Framebuffer | None = None) -> np.ndarray:
         """The last frame as an (height, width, 3) uint8 array, top row first."""
@@ -431,14 +569,15 @@ class Renderer:
         """A float target as (height, width, 4), top row first.
 
         ``"clouds"``: the last frame's clouds pass; ``"resolved"``: the window's
-        mean; ``"depth"``: the last frame's cloud depth (in channel 0).
+        mean; ``"depth"``: the last frame's cloud depth (in channel 0); or the
+        name of any other pass.
         """
         if name == "clouds":
             texture = self._slots[self._current].texture
         elif name == "depth":
             texture = self._depth
         else:
-            texture = self._targets[name].texture
+            texture = self._targets["resolve" if name == "resolved" else name].texture
         width, height = texture.size
         data = np.frombuffer(texture.read(), np.float32).reshape(height, width, texture.components)
         if texture.components < 4:
@@ -447,16 +586,16 @@ class Renderer:
 
     def release(self) -> None:
         self._unbind()
-        for obj in list(self._targets.values()) + list(self._vaos.values()):
+        for obj in self._targets.values():
             obj.release()
         # moderngl's Query has no release(); its GL object goes with the context.
         self._targets.clear()
-        self._vaos.clear()
+        self._states.clear()
         self._queries.clear()
-        self._sent.clear()
-        self._clouds_uniforms.clear()
+        for p in self.passes:
+            p.forget()
         self._release_window()
-        self._history_key = self._camera = None
+        self._history_key = self._camera = self._last = None
         if self._blue_noise is not None:
             self._blue_noise.release()
             self._blue_noise = None

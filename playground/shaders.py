@@ -21,7 +21,7 @@ import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable, Mapping
+from typing import Callable, Iterable, Mapping
 
 import moderngl
 
@@ -298,6 +298,9 @@ class ProgramCache:
     _entries: dict[tuple, _Entry] = field(default_factory=dict)
     #: decides when a changed file is final (see playground.watch)
     settler: Settler = field(default_factory=Settler)
+    #: called as ``validate(key, program)`` on each newly linked program before it replaces
+    #: the last good one; a ShaderError it raises refuses the program like a compile error
+    validate: Callable[[tuple, moderngl.Program], None] | None = None
 
     def _key(self, vertex, fragment, defines):
         return (str(vertex), str(fragment), tuple(sorted((defines or {}).items())))
@@ -327,9 +330,16 @@ class ProgramCache:
             # in a newly included file is seen too.
             files = tuple(dict.fromkeys((*entry.files, *self._sources(key))))
         else:
-            if entry.program is not None:
-                entry.program.release()
-            entry.program, entry.error = program, None
+            try:
+                if self.validate is not None:
+                    self.validate(key, program)
+            except ShaderError as exc:
+                program.release()
+                entry.error = exc
+            else:
+                if entry.program is not None:
+                    entry.program.release()
+                entry.program, entry.error = program, None
         entry.files = files
         entry.stamps = {f: before[f] if f in before else s for f, s in _stamps(files).items()}
 
@@ -382,6 +392,22 @@ class ProgramCache:
             if all(entry.stamps.get(f, current[f]) == current[f] for entry in self._entries.values()):
                 self.settler.forget(f)
         return rebuilt
+
+    def retry(self) -> bool:
+        """Rebuild every entry that holds an error, whether or not its files changed (after a
+        condition of :attr:`validate` was relaxed); return True if any program changed."""
+        changed = False
+        for key, entry in self._entries.items():
+            if entry.error is not None:
+                before = entry.program
+                self._build(key, entry)
+                changed |= entry.program is not before
+        return changed
+
+    @property
+    def programs(self) -> list[moderngl.Program]:
+        """Every live program (the good one of each entry)."""
+        return [e.program for e in self._entries.values() if e.program is not None]
 
     @property
     def errors(self) -> list[ShaderError]:
