@@ -408,10 +408,10 @@ class Panel:
         imgui.same_line()
         if imgui.button("Open##preset") and self.open_path.strip():
             app.load_preset(self.open_path.strip())
-        if app.preset_path is not None:
-            imgui.text_wrapped(f"open: {display_path(app.preset_path)} (watched; edits apply live)")
-        if app.preset_unknown:
-            imgui.text_colored((1.0, 0.8, 0.3, 1.0), f"unknown keys ignored: {', '.join(app.preset_unknown)}")
+        if app.session.path is not None:
+            imgui.text_wrapped(f"open: {display_path(app.session.path)} (watched; edits apply live)")
+        if app.session.unknown:
+            imgui.text_colored((1.0, 0.8, 0.3, 1.0), f"unknown keys ignored: {', '.join(app.session.unknown)}")
 
         imgui.spacing()
         imgui.push_item_width(-80)
@@ -420,7 +420,7 @@ class Panel:
         imgui.pop_item_width()
         imgui.same_line()
         if imgui.button("Save as") and self.save_name.strip():
-            target = app.preset_target(self.save_name.strip())
+            target = app.session.target(self.save_name.strip())
             if target.exists():
                 self._pending_save = target
                 imgui.open_popup("Overwrite preset?")
@@ -457,7 +457,7 @@ class Panel:
         imgui.same_line()
         _, self.screenshot_panel = imgui.checkbox("panel", self.screenshot_panel)
         if imgui.button("Save PNG (F12)"):
-            app.request_screenshot(self.screenshot_path.strip() or None, panel=self.screenshot_panel)
+            app.screenshots.request(self.screenshot_path.strip() or None, panel=self.screenshot_panel)
 
     def _draw_messages(self) -> None:
         from imgui_bundle import imgui

@@ -136,24 +136,24 @@ def test_reset_per_parameter_and_per_group(make_app):
 def test_camera_and_sun_controls(make_app):
     app = make_app()
     pos0, target0 = np.array(app.values["camera_position"]), np.array(app.values["camera_target"])
-    app.orbit(30.0, 0.0)
+    app.camera.orbit(30.0, 0.0)
     pos1 = np.array(app.values["camera_position"])
     assert np.allclose(app.values["camera_target"], target0)
     assert np.linalg.norm(pos1 - target0) == pytest.approx(np.linalg.norm(pos0 - target0), rel=1e-4)
     assert not np.allclose(pos1, pos0)
 
-    app.zoom(2.0)  # toward the target
+    app.camera.zoom(2.0)  # toward the target
     assert np.linalg.norm(np.array(app.values["camera_position"]) - target0) < np.linalg.norm(pos1 - target0)
 
     pos2 = np.array(app.values["camera_position"])
-    app.fly(1.0, 0.0, 0.0, 1.0)  # W for a second: camera and target move together
+    app.camera.fly(1.0, 0.0, 0.0, 1.0)  # W for a second: camera and target move together
     moved = np.array(app.values["camera_position"]) - pos2
     assert np.linalg.norm(moved) > 100.0
     assert np.allclose(np.array(app.values["camera_target"]) - target0, moved, atol=0.5)
 
     # Dragging the sun: it goes where the cursor points; the centre of the window is the view direction.
     w, h = app.window_size()
-    app.point_sun(w / 2, h / 2)
+    app.camera.point_sun(w / 2, h / 2)
     pos, target = np.array(app.values["camera_position"]), np.array(app.values["camera_target"])
     d = (target - pos) / np.linalg.norm(target - pos)
     assert app.values["sun_elevation"] == pytest.approx(np.degrees(np.arcsin(d[1])), abs=0.05)
@@ -334,7 +334,7 @@ def test_unknown_keys_in_a_preset_are_reported(make_app, tmp_path):
     path = tmp_path / "typo.toml"
     path.write_text('description = "typo"\n[params]\ncoverag = 0.2\nerosion = 0.8\n')
     assert app.load_preset(path)
-    assert app.preset_unknown == ["coverag"]
+    assert app.session.unknown == ["coverag"]
     level, text, _ = app.messages[-1]
     assert level == "warning" and "unknown parameter 'coverag' (did you mean 'coverage'?)" in text
     assert app.values["erosion"] == 0.8
@@ -388,7 +388,7 @@ def test_playground_run_opens_the_window_and_loops_until_it_is_closed(make_app, 
     monkeypatch.setattr(window.App, "should_close", property(lambda self: self.frame >= 2))
     assert cli.main(["run", "--preset", "overcast", "--size", "160x100"]) == 0
     (app,) = opened
-    assert app.frame == 2 and app.preset_path.name == "overcast.toml"
+    assert app.frame == 2 and app.session.path.name == "overcast.toml"
     assert app.values == presets.values_for("overcast")
     assert cli.main(["run", "--preset", "no-such-preset"]) == 2  # refused in one line, no window
 

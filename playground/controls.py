@@ -1,0 +1,81 @@
+"""The window's mouse and keyboard: drags move the camera or the sun, keys fly and toggle.
+
+Input that Dear ImGui wants (a slider under the pointer, a text field with
+focus) never reaches the camera.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import glfw
+from imgui_bundle import imgui
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .window import App
+
+
+class InputControls:
+    """Reads GLFW's input once per frame and applies it to the app's camera and toggles."""
+
+    def __init__(self, app: "App") -> None:
+        self.app = app
+        self._drag: str | None = None
+        self._last_cursor: tuple[float, float] | None = None
+        self._keys_down: set[int] = set()
+        self.scroll = 0.0  # wheel steps since the last frame (the scroll callback adds to it)
+
+    def on_scroll(self, window, dx: float, dy: float) -> None:
+        self.scroll += dy
+
+    def handle(self, dt: float) -> None:
+        app, camera, window = self.app, self.app.camera, self.app.window
+        io = imgui.get_io()
+        x, y = glfw.get_cursor_pos(window)
+        left = glfw.get_mouse_button(window, glfw.MOUSE_BUTTON_LEFT) == glfw.PRESS
+        right = glfw.get_mouse_button(window, glfw.MOUSE_BUTTON_RIGHT) == glfw.PRESS
+        middle = glfw.get_mouse_button(window, glfw.MOUSE_BUTTON_MIDDLE) == glfw.PRESS
+        ctrl = any(glfw.get_key(window, k) == glfw.PRESS for k in (glfw.KEY_LEFT_CONTROL, glfw.KEY_RIGHT_CONTROL))
+        if self._drag is None and not io.want_capture_mouse:
+            if middle or (left and ctrl):
+                self._drag = "sun"
+            elif left:
+                self._drag = "orbit"
+            elif right:
+                self._drag = "look"
+        elif self._drag is not None and not (left or right or middle):
+            self._drag = None
+        if self._drag is not None and self._last_cursor is not None:
+            dx, dy = x - self._last_cursor[0], y - self._last_cursor[1]
+            if self._drag == "sun":
+                camera.point_sun(x, y)
+            elif (dx or dy) and self._drag == "orbit":
+                camera.orbit(-0.3 * dx, 0.3 * dy)
+            elif (dx or dy) and self._drag == "look":
+                camera.look(-0.15 * dx, -0.15 * dy)
+        self._last_cursor = (x, y)
+        if self.scroll and not io.want_capture_mouse:
+            camera.zoom(self.scroll)
+        self.scroll = 0.0
+
+        if io.want_capture_keyboard:
+            self._keys_down.clear()
+            return
+        key = lambda k: glfw.get_key(window, k) == glfw.PRESS  # noqa: E731
+        fast = 5.0 if key(glfw.KEY_LEFT_SHIFT) or key(glfw.KEY_RIGHT_SHIFT) else 1.0
+        forward = key(glfw.KEY_W) - key(glfw.KEY_S)
+        side = key(glfw.KEY_D) - key(glfw.KEY_A)
+        up = key(glfw.KEY_E) - key(glfw.KEY_Q)
+        if forward or side or up:
+            camera.fly(forward, side, up, dt * fast)
+        pressed = {k for k in (glfw.KEY_SPACE, glfw.KEY_TAB, glfw.KEY_F12, glfw.KEY_F5) if key(k)}
+        for k in pressed - self._keys_down:
+            if k == glfw.KEY_SPACE:
+                app.playing = not app.playing
+            elif k == glfw.KEY_TAB:
+                app.show_panel = not app.show_panel
+            elif k == glfw.KEY_F12:
+                app.screenshots.request(None, panel=fast == 1.0)  # Shift+F12: without the panel
+            elif k == glfw.KEY_F5:
+                app.force_slow_programs()
+        self._keys_down = pressed
