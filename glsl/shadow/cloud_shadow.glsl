@@ -1,0 +1,24 @@
+// The clouds' transmittance along the sunlight at any point, from the Beer shadow
+// map (cloud_shadow.frag): tau(p) = min(tau_max, g max(0, d(p) - d_front)).
+// Outside the map's region, or with cloud_shadows off, the clouds cast no shadow.
+//
+// Reference: S. Hillaire, SIGGRAPH 2016 course (Beer shadow maps); docs/environment.md.
+
+#include "params.glsl"
+#include "shadow_frame.glsl"
+
+float cloudShadowOpticalDepth(vec3 p) {
+#if CLOUD_SHADOWS
+    ShadowFrame f = shadowFrame(textureSize(u_cloudShadowMap, 0).x);
+    vec3 c = shadowCoordinates(f, p);
+    if (any(lessThan(c.xy, vec2(0.0))) || any(greaterThan(c.xy, vec2(1.0)))) return 0.0;
+    vec3 s = textureLod(u_cloudShadowMap, c.xy, 0.0).rgb;
+    return min(s.b, s.g * max(0.0, c.z - s.r));
+#else
+    return 0.0;
+#endif
+}
+
+float cloudShadow(vec3 p) {
+    return exp(-cloudShadowOpticalDepth(p));
+}
