@@ -98,3 +98,59 @@ def test_zero_attenuations_give_single_scattering_only(probe):
     got = octaves(probe, mu, tau, first, n, np.zeros((mu.size, 3)), g)
     assert np.all(np.isfinite(got))
     assert_allclose(got, hg(mu, f32(g)) * np.exp(-tau), rtol=1e-5, atol=0)
+
+
+# -- The renderer's own cloudPhase (lighting/cloud_phase.glsl) through the octave sum ------------
+#
+# The clouds pass sums octavePhases + scatteringOctavesFromPhases over the cloudPhase that
+# PHASE_FUNCTION selects, each of its asymmetries g scaled by c^i. The reference is that sum
+# in float64 over the published phase functions (tests/test_phase.py's numpy formulas).
+
+from playground import schema  # noqa: E402
+
+from test_phase import draine, jde_parameters  # noqa: E402
+
+PHASE_CHOICES = {"hg": {"hg_g": 0.7}, "two-lobe-hg": {"hg_g": 0.8, "hg_back_g": -0.4, "hg_back_weight": 0.3},
+                 "draine": {"draine_g": 0.6, "draine_alpha": 5.0}, "jendersie-deon": {"droplet_diameter": 10.0}}
+
+
+def renderer_phase(choice: str, values: dict):
+    """The phase function the renderer uses for ``choice``, as a numpy p(mu, scale): every g times scale."""
+    v = {k: float(f32(values[k])) for k in ("hg_g", "hg_back_g", "hg_back_weight", "draine_g", "draine_alpha",
+                                             "droplet_diameter")}
+    if choice == "hg":
+        return lambda mu, s: hg(mu, v["hg_g"] * s)
+    if choice == "two-lobe-hg":
+        w = v["hg_back_weight"]
+        return lambda mu, s: (1 - w) * hg(mu, v["hg_g"] * s) + w * hg(mu, v["hg_back_g"] * s)
+    if choice == "draine":
+        return lambda mu, s: draine(mu, v["draine_g"] * s, v["draine_alpha"])
+    g_hg, g_d, alpha, w = jde_parameters(v["droplet_diameter"])
+    return lambda mu, s: (1 - w) * hg(mu, g_hg * s) + w * draine(mu, g_d * s, alpha)
+
+
+def renderer_octaves_reference(phase, mu, tau, n, abc) -> np.ndarray:
+    """sum_{i<n} b^i p(mu; c^i g) exp(-a^i tau) in float64."""
+    total = np.zeros(mu.size)
+    for i in range(MAX_OCTAVES):
+        a, b, c = (abc[:, j] ** i for j in range(3))
+        total += np.where(i < n, b * phase(mu, c) * np.exp(-a * tau), 0.0)
+    return total
+
+
+@pytest.mark.parametrize("choice", list(PHASE_CHOICES))
+def test_the_renderers_cloud_phase_scales_every_lobe_by_c_to_the_i(probe, tmp_path, choice):
+    """scatteringOctaves with the renderer's cloudPhase, for each phase_function, N = 1..8."""
+    values = schema.override(schema.defaults(), {"phase_function": choice, **PHASE_CHOICES[choice]}, "test")
+    (tmp_path / "phase_choice.glsl").write_text(f"#define PHASE_FUNCTION {schema.defines(values)['PHASE_FUNCTION']}\n")
+    mu, tau, _, n, abc = rows([0], range(1, MAX_OCTAVES + 1), abc=[(0.25, 0.5, 0.5), (0.5, 0.75, 0.8)])
+    got = probe("scatteringOctaves(mu, tau, 0, int(n + 0.5), vec3(a, b, c))",
+                includes=["phase_choice.glsl", "lighting/cloud_phase.glsl", "lighting/multiple_scattering.glsl"],
+                include_dirs=[tmp_path], uniforms=schema.uniforms(values),
+                mu=mu, tau=tau, n=n, a=abc[:, 0], b=abc[:, 1], c=abc[:, 2]).astype(np.float64)
+    want = renderer_octaves_reference(renderer_phase(choice, values), mu, tau, n, abc)
+    error = np.max(np.abs(got / want - 1))
+    print(f"{choice}: largest relative error {error:.2e}")
+    # Measured: at most 4.1e-6 (jendersie-deon; the others 4e-7). With the Draine lobe's g left
+    # unscaled by c^i (the octaves' attenuation ignored), draine gives 3.6 and jendersie-deon 1.5.
+    assert error < 1e-4
