@@ -64,15 +64,31 @@ def layer_points(values, n=4000, seed=5):
                 y=rng.uniform(values["cloud_bottom"] - 200, values["cloud_top"] + 200, n))
 
 
+def eroded_density(values, base_noise, dp, detail):
+    """The documented erosion in numpy: base = saturate(N - (1 - dp)) (0 where dp is 0), then
+    saturate(remap(base, e * detail, 1, 0, 1)) * multiplier, remap(x, a, 1, 0, 1) = (x - a) / (1 - a)."""
+    base = np.where(dp > 0, np.clip(base_noise - (1.0 - dp), 0.0, 1.0), 0.0)
+    a = float(values["erosion"]) * detail.astype(np.float64)
+    return np.clip((base - a) / (1.0 - a), 0.0, 1.0) * float(values["density_multiplier"])
+
+
 def test_the_split_density_is_the_model_density(model):
+    """The model's density, the march's split (cheap base, then detail) and the reference's
+    density all equal the erosion formula evaluated in numpy on the probed noises and profile."""
     pts = layer_points(model[0])
-    full = probe_march("cloudDensity(vec3(x, y, z))", model, **pts)
-    base = "baseDensity(vec3(x, y, z), dimensionalProfile(vec3(x, y, z)))"
-    split = probe_march(f"{base} > 0.0 ? detailedDensity(vec3(x, y, z), {base}) : 0.0", model, **pts)
-    reference = probe_march("referenceDensity(vec3(x, y, z))", model, **pts)
-    assert (full > 0).sum() > 100  # the points do meet cloud
-    np.testing.assert_allclose(split, full, atol=1e-6)
-    np.testing.assert_allclose(reference, full, atol=1e-6)
+    p = "vec3(x, y, z)"
+    noise = probe_march(f"baseShape({p})", model, **pts)
+    dp = probe_march(f"dimensionalProfile({p})", model, **pts)
+    detail = probe_march(f"detailErosion({p})", model, **pts)
+    want = eroded_density(model[0], noise, dp, detail)
+    base = f"baseDensity({p}, dimensionalProfile({p}))"
+    assert (want > 0).sum() > 100  # the points do meet cloud
+    # Measured: at most 2.2e-8 for each. With erodedBase's "1 - dp" written "dp": 0.88 (0.92 for
+    # the reference); erodeByDetail without its remap (saturate(base - e * detail)): 0.093.
+    for expression in (f"cloudDensity({p})", f"{base} > 0.0 ? detailedDensity({p}, {base}) : 0.0",
+                       f"referenceDensity({p})"):
+        got = probe_march(expression, model, **pts)
+        np.testing.assert_allclose(got, want, atol=2e-6, rtol=0, err_msg=expression)
 
 
 def test_the_cheap_density_bounds_the_full_density(model):
