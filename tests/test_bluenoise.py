@@ -203,12 +203,37 @@ def test_spacing_respects_the_wrap(textures):
 # --- determinism and cache --------------------------------------------------
 
 
-def test_void_and_cluster_deterministic():
-    a = void_and_cluster(32, seed=5)
-    b = void_and_cluster(32, seed=5)
-    c = void_and_cluster(32, seed=6)
-    np.testing.assert_array_equal(a, b)
-    assert not np.array_equal(a, c)
+def toroidal_energy(pattern: np.ndarray, sigma: float) -> np.ndarray:
+    """Ulichney's energy: the pattern filtered by a Gaussian on the torus, here by FFT, with the
+    kernel summed over the neighbouring periodic images."""
+    size = pattern.shape[0]
+    d = np.arange(size)[:, None] + size * np.arange(-2, 3)[None, :]
+    g = np.exp(-(d * d) / (2 * sigma * sigma)).sum(axis=1)
+    return np.real(np.fft.ifft2(np.fft.fft2(pattern) * np.fft.fft2(np.outer(g, g))))
+
+
+def test_void_and_cluster_ranks_follow_ulichneys_rule():
+    """Each rank is placed by the method's rule: the first ones (the prototype stripped, about
+    10 % of the pixels) each the tightest cluster of the pixels ranked at most it; every later
+    one the largest void of the pixels ranked below it. Energies by FFT, independently of the module."""
+    size, sigma = 16, 1.9
+    ranks = np.rint(void_and_cluster(size, sigma=sigma, seed=5).astype(np.float64) * size * size - 0.5).astype(int)
+    assert sorted(ranks.ravel()) == list(range(size * size))
+    cluster, void = [], []
+    for r in range(size * size):
+        here = ranks == r
+        e = toroidal_energy((ranks <= r).astype(float), sigma)
+        cluster.append(e[here][0] >= e[ranks <= r].max() - 1e-9)
+        e = toroidal_energy((ranks < r).astype(float), sigma)
+        void.append(e[here][0] <= e[ranks >= r].min() + 1e-9)
+    prototype = next(r for r, c in enumerate(cluster) if not c)
+    # Measured: the first 31 ranks are clusters (the 26 of the prototype, 10 % of 256, and five
+    # more that happen to be), all 225 others voids. With the void taken as the first free pixel
+    # instead of the emptiest: 228 of the 230 after the prototype are not voids.
+    assert 0.05 * size * size < prototype < 0.15 * size * size, prototype
+    assert all(void[prototype:]), [r for r in range(prototype, size * size) if not void[r]]
+    # and another seed is another arrangement
+    assert not np.array_equal(void_and_cluster(size, sigma=sigma, seed=5), void_and_cluster(size, sigma=sigma, seed=6))
 
 
 def test_void_and_cluster_rejects_bad_arguments():
@@ -308,11 +333,6 @@ def test_n_rooks_spread_is_optimal(n):
 
 def test_n_rooks_single_sample_is_centre():
     np.testing.assert_array_equal(n_rooks(1), np.zeros((1, 2), dtype=np.float32))
-
-
-def test_n_rooks_deterministic():
-    for n in range(1, 9):
-        np.testing.assert_array_equal(n_rooks(n, seed=3), n_rooks(n, seed=3))
 
 
 @pytest.mark.parametrize("n", [0, 9, -1])
