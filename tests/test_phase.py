@@ -25,7 +25,7 @@ def f32(x) -> np.ndarray:
     return np.asarray(x, dtype=np.float32).astype(np.float64)
 
 
-# --- numpy references (TECHNIQUE.md section 3) -------------------------------------------
+# --- numpy references (docs/technique.md, section 2.7) ---------------------------------------
 
 def hg(mu, g):
     return (1 - g * g) / (4 * np.pi * (1 + g * g - 2 * g * mu) ** 1.5)
@@ -163,9 +163,12 @@ def test_jendersie_deon_integrates_to_one(probe):
 # --- the Jendersie-d'Eon fit ---------------------------------------------------------------
 
 def test_jendersie_deon_parameters_match_the_fit(probe):
-    d = np.array([5.0, 10.0, 20.0, 50.0])
+    """The shader's (g_HG, g_D, alpha, w) against the published fit in float64, over 5..50 um."""
+    d = f32(np.linspace(5.0, 50.0, 91))
     got = phase(probe, "jendersieDEonParameters(d)", d=d)
-    assert_allclose(got, np.column_stack(jde_parameters(f32(d))), rtol=1e-5, atol=0)
+    # Measured: at most 4.2e-7 relative (alpha). A coefficient's last digit dropped: 8.29288 ->
+    # 8.2928 moves alpha by 7.6e-6, 0.428934 -> 0.42893 moves g_D by 4.2e-6.
+    assert_allclose(got, np.column_stack(jde_parameters(d)), rtol=2e-6, atol=0)
 
 
 def test_jendersie_deon_parameters_are_clamped_to_the_fit_range(probe):
@@ -175,28 +178,16 @@ def test_jendersie_deon_parameters_are_clamped_to_the_fit_range(probe):
     assert_allclose(got[5:], np.tile(got[4], (2, 1)), rtol=0, atol=0)
 
 
-def test_jendersie_deon_parameters_at_20um_match_the_published_numbers(probe):
-    """TECHNIQUE.md: (g_HG, g_D, alpha, w) = (0.9946, 0.5938, 27.11, 0.4982) at d = 20 um."""
-    got = phase(probe, "jendersieDEonParameters(d)", d=20.0)[0]
-    assert [round(got[0], 4), round(got[1], 4), round(got[2], 2), round(got[3], 4)] == [0.9946, 0.5938, 27.11, 0.4982]
-
-
-def test_jendersie_deon_parameters_at_10um_match_the_slide(probe):
-    """The talk's slide labels "20" the values (0.9881, 0.5567, 21.9955, 0.4824); the fit gives them at 10 um.
-
-    alpha pins the diameter: 21.9955 to four decimals holds only for d within 1e-4 of
-    10 um (at 20 um alpha is 27.11). There the fit gives g_HG = 0.98818 (the slide
-    truncates it to 0.9881), g_D = 0.55567 and w = 0.48196: the slide's g_D and w are
-    off by 1.0e-3 and 4.4e-4 (no single d reproduces all four; a transcription slip on
-    the slide or in its OCR). Those two are held to what the slide can support.
-    """
-    got = phase(probe, "jendersieDEonParameters(d)", d=10.0)[0]
-    assert round(got[2], 4) == 21.9955
-    assert 0.9881 <= got[0] < 0.9882  # printed by truncation
-    assert got[1] == pytest.approx(0.5567, abs=1.1e-3)
-    assert got[3] == pytest.approx(0.4824, abs=5e-4)
-    # and it is not the 20 um set the label suggests
-    assert round(got[1], 4) != 0.5938 and round(got[3], 4) != 0.4982
+def test_the_slides_parameters_are_the_fit_at_10um():
+    """The talk's slide labels "20" the values (0.9881, 0.5567, 21.9955, 0.4824); the published fit
+    gives its alpha, 21.9955 to four decimals, only within 1e-4 of d = 10 um (at 20 um alpha is
+    27.11), and there g_HG = 0.98818, which the slide truncates. (Its g_D and w are off by 1.0e-3
+    and 4.4e-4 from the fit at any d: a slip on the slide or in its OCR.) This is why the schema's
+    droplet_diameter says the slide's values are d = 10 um."""
+    g_hg, _, alpha, _ = jde_parameters(np.array([10.0, 20.0, 9.9999, 10.0001]))
+    assert round(alpha[0], 4) == 21.9955 and round(alpha[1], 2) == 27.11
+    assert round(alpha[2], 4) != 21.9955 and round(alpha[3], 4) != 21.9955
+    assert np.floor(g_hg[0] * 1e4) / 1e4 == 0.9881
 
 
 # --- invariants ----------------------------------------------------------------------------
