@@ -183,25 +183,41 @@ def test_mie_reference_is_normalised_and_resolved(clouds, d):
 
 # --- Jendersie-d'Eon against it --------------------------------------------------------------
 
-# Measured with this reference: RMS and max |log10(p_JdE / p_Mie)| over 15..180 deg.
-# (Doubling the radii or the wavelengths moves the RMS by < 0.004, the max by < 0.05.)
-JDE_LOG_ERROR = {10.0: (0.169, 0.64), 20.0: (0.175, 0.67)}
+def jde_formula(theta: np.ndarray, d: float) -> np.ndarray:
+    """The published Jendersie-d'Eon phase function in float64 (tests/test_phase.py's numpy formulas),
+    at cos(theta) rounded to float32 as the probe passes it (the forward peak is steep in it)."""
+    from test_phase import f32, jde_from_parameters, jde_parameters
+
+    return jde_from_parameters(f32(np.cos(theta)), *jde_parameters(f32(d)))
+
+
+@pytest.mark.parametrize("d", [10.0, 20.0])
+def test_the_shader_is_the_published_formula_on_the_mie_grids(probe, clouds, d):
+    """On both grids the comparisons below use, the shader is the float64 formula to 1e-4."""
+    cloud = clouds[d]
+    for theta in (cloud.theta, cloud.theta_cmp):
+        # Measured: 1.3e-5 (10 um) and 1.1e-5 (20 um) relative, at the forward peak. A Draine lobe
+        # without its (1 + alpha cos^2) factor: 0.95 and 0.96.
+        np.testing.assert_allclose(jde(probe, cloud, theta), jde_formula(theta, d), rtol=1e-4, atol=0)
 
 
 @pytest.mark.parametrize("d", [10.0, 20.0])
 def test_jendersie_deon_follows_mie_away_from_the_diffraction_peak(probe, clouds, d):
-    """Over 15..180 deg: RMS log10 error 0.169 at 10 um and 0.175 at 20 um (a factor ~1.5).
+    """Over 15..180 deg, the RMS of |log10(p_JdE / p_Mie)| is under 0.2 (a factor ~1.6).
 
-    The largest errors are at the glory, 180 deg: 0.64 and 0.67 (factors 4.4 and 4.6),
-    which the smooth fit leaves out; then the rainbow near 140 deg (0.38 and 0.53) and
-    the side-scattering minimum near 80 deg (0.31 and 0.30).
+    The largest errors are at the glory, 180 deg, which the smooth fit leaves out (factors
+    4.4 and 4.6), then the rainbow near 140 deg (0.38 and 0.53) and the side-scattering
+    minimum near 80 deg (0.31 and 0.30). The shader is held to the formula above; this
+    holds the formula to Mie.
     """
     cloud = clouds[d]
-    rms, worst = log_error(jde(probe, cloud, cloud.theta_cmp), cloud.p_cmp)
+    rms, worst = log_error(jde_formula(cloud.theta_cmp, d), cloud.p_cmp)
     print(f"d = {d:g} um: JdE vs Mie over {COMPARE_FROM_DEG:g}..180 deg: RMS log10 {rms:.3f}, max {worst:.3f}")
-    rms_bound, worst_bound = JDE_LOG_ERROR[d]
-    assert rms < rms_bound + 0.02
-    assert worst < worst_bound + 0.08
+    # Measured with this reference: RMS 0.169 (10 um), 0.175 (20 um); max 0.64, 0.67.
+    # (Doubling the radii or the wavelengths moves the RMS by < 0.004, the max by < 0.05.)
+    # The Draine lobe with alpha = 0 (an HG lobe): RMS 0.44 and 0.49, max 0.89 and 0.96.
+    assert rms < 0.2
+    assert worst < 0.75
 
 
 @pytest.mark.parametrize("d", [10.0, 20.0])
