@@ -1,7 +1,7 @@
 """The optimisation ladder, timed: ``playground bench``.
 
-Renders one view once per rung of the talk's optimisation ladder (TECHNIQUE.md
-section 6), in the talk's order, each rung adding one optimisation to the last:
+Renders one view once per rung of the talk's optimisation ladder (docs/technique.md,
+section 4), in the talk's order, each rung adding one optimisation to the last:
 
 ``reference``
     short fixed steps (9 m), no optimisations: every noise, the light march and

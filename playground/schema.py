@@ -218,7 +218,7 @@ PARAMS: tuple[Param, ...] = (
     _p("light_steps", "int", 6, "march", "Steps of the march toward the sun at each sample.", 1, 32),
     _p("light_march_length", "float", 1800.0, "march", "Length of the march toward the sun.", 50.0, 20000.0, unit="m", log=True),
     _p("hillaire", "bool", True, "march", "Hillaire's energy-conserving step integration (off: the naive sum).", kind="define"),
-    # The optimisation ladder (TECHNIQUE.md section 6) and the unified temporal anti-aliasing (section 5).
+    # The optimisation ladder (docs/technique.md section 4) and the unified temporal anti-aliasing (section 3.2).
     _p("early_exit_transmittance", "float", 0.05, "march",
        "Early exit: the march stops once the transmittance falls below this (0: never stops early).", 0.0, 0.5),
     _p("skip_empty", "bool", True, "march",

@@ -91,7 +91,7 @@ def tooltip(p: schema.Param) -> str:
     return "\n".join(lines)
 
 
-# -- phase functions in numpy (TECHNIQUE.md section 3), for the plot --------------------------------
+# -- phase functions in numpy (docs/technique.md section 2.6), for the plot --------------------------------
 
 def _hg(mu: np.ndarray, g: float) -> np.ndarray:
     return (1 - g * g) / (4 * math.pi * (1 + g * g - 2 * g * mu) ** 1.5)

@@ -25,7 +25,7 @@ def f32(x) -> np.ndarray:
     return np.asarray(x, dtype=np.float32).astype(np.float64)
 
 
-# --- numpy references (docs/technique.md, section 2.7) ---------------------------------------
+# --- numpy references (docs/technique.md, section 2.6) ---------------------------------------
 
 def hg(mu, g):
     return (1 - g * g) / (4 * np.pi * (1 + g * g - 2 * g * mu) ** 1.5)

@@ -11,7 +11,7 @@
 // N x N grid over the pixel, and the N segment samples one in each sub-segment.
 //
 // Reference: R. Ulichney, "The void-and-cluster method for dither array
-// generation", 1993; the talk's unified temporal anti-aliasing (TECHNIQUE.md section 5).
+// generation", 1993; the talk's unified temporal anti-aliasing (docs/technique.md, section 3.2).
 
 #include "params.glsl"
 
