@@ -191,13 +191,17 @@ class PresentPass(Pass):
 
 
 def default_passes() -> list[Pass]:
-    """The frame, in order: clouds, resolve, present."""
+    """The frame, in order: the cloud shadow map, clouds, resolve, present."""
     noise = {"u_baseNoise": "noise.base", "u_detailNoise": "noise.detail", "u_weatherMap": "noise.weather"}
     return [
+        Pass("cloud_shadow", "shadow/cloud_shadow.frag", inputs=noise, cached=True,
+             size=lambda v: (v["shadow_map_size"],) * 2, enabled=lambda v: v["cloud_shadows"]),
         CloudsPass("clouds", "render/clouds.frag", inputs={**noise, "u_blueNoiseTexture": "blue_noise"},
                    size=Size.RENDER),
         ResolvePass("resolve", "render/resolve.frag", inputs={"u_depth": "depth"}, size=Size.RENDER),
-        PresentPass("present", "render/present.frag", inputs={"u_clouds": "resolve"}, size=Size.OUTPUT, dtype="f1"),
+        PresentPass("present", "render/present.frag", inputs={"u_clouds": "resolve", "u_cloudDepth": "depth",
+                                                              "u_cloudShadowMap": "cloud_shadow"},
+                    size=Size.OUTPUT, dtype="f1"),
     ]
 
 
@@ -287,6 +291,13 @@ class Renderer:
         textures = {"noise.base": self._noise.base, "noise.detail": self._noise.detail,
                     "noise.weather": self._noise.weather, "blue_noise": self._blue_noise}
         return textures, {name: self._noise_version for name in textures}
+
+    def _empty_texture(self) -> moderngl.Texture:
+        """A 1x1 texture of zeros: what a pass left out of the frame gives the passes that read it."""
+        if "empty" not in self._targets:
+            self.target("empty", (1, 1), 4, "f4")
+            self._targets["empty"].texture.write(np.zeros(4, np.float32).tobytes())
+        return self._targets["empty"].texture
 
     def _texture(self, size: tuple[int, int], components: int, dtype: str,
                  filter: int = moderngl.LINEAR, repeat_x: bool = False) -> moderngl.Texture:
@@ -501,8 +512,11 @@ class Renderer:
         for unit, (sampler, source) in enumerate(p.inputs.items()):
             texture = frame.textures.get(source)
             if texture is None:
-                raise PlaygroundError(f"pass {p.name}: its input {sampler} reads {source!r}, "
-                                      "which no pass before it publishes")
+                known = any(q.name == source and not q.is_enabled(frame.values) for q in self.passes)
+                if not known:
+                    raise PlaygroundError(f"pass {p.name}: its input {sampler} reads {source!r}, "
+                                          "which no pass before it publishes")
+                texture = self._empty_texture()  # a pass left out of the frame reads as zero
             texture.use(unit)
             uniforms[sampler] = unit
         return {**uniforms, **p.extra_uniforms(self, frame, len(p.inputs))}
@@ -530,6 +544,20 @@ class Renderer:
         p.publish(frame, fbo)
         frame.versions[p.name] = p.version
         return program
+
+    def bindings(self) -> tuple[dict[str, Any], dict[str, Any], dict[str, int]]:
+        """The last frame's uniforms, its sampler uniforms' textures (every pass's inputs) and
+        the schema's defines: what a probe of a shader function needs to see what the frame
+        saw (:func:`playground.probe.evaluate`)."""
+        frame = self._last
+        if frame is None:
+            raise PlaygroundError("no frame rendered yet")
+        textures = {}
+        for p in self.passes:
+            for sampler, source in p.inputs.items():
+                texture = frame.textures.get(source)
+                textures[sampler] = texture if texture is not None else self._empty_texture()
+        return dict(frame.uniforms), textures, schema.defines(frame.values)
 
     def render_converged(
         self,

@@ -87,6 +87,7 @@ def evaluate(
     ctx: moderngl.Context | None = None,
     uniforms: Mapping[str, Any] | None = None,
     textures: Mapping[str, moderngl.Texture | moderngl.Texture3D] | None = None,
+    defines: Mapping[str, object] | None = None,
     **inputs: float | np.ndarray,
 ) -> np.ndarray:
     """Evaluate a GLSL ``float`` or ``vecK`` expression once per input.
@@ -102,6 +103,8 @@ def evaluate(
     uniforms : values of uniforms the included code declares, by GLSL name
         (e.g. ``schema.uniforms(values)``); names the program lacks are skipped.
     textures : textures for sampler uniforms, by GLSL name.
+    defines : ``#define`` values (e.g. ``schema.defines(values)``, or the third item
+        of :meth:`playground.pipeline.Renderer.bindings`).
     **inputs : scalars (bound as uniforms) or 1-D arrays of one common length n
         (read per pixel). With no array input, n is 1.
 
@@ -136,7 +139,7 @@ def evaluate(
         frag.write_text(_source(expression, includes, arrays, scalars))
         program, _ = compile_program(ctx, GLSL_ROOT / "common/fullscreen.vert", frag,
                                      roots=[Path(d) for d in include_dirs],
-                                     virtual={"params.glsl": params_glsl()})
+                                     virtual={"params.glsl": params_glsl()}, defines=defines)
 
     input_textures, objects = [], []
     try:

@@ -28,7 +28,7 @@ from typing import Any, Iterable, Mapping
 
 from .errors import PlaygroundError
 
-GROUPS = ("model", "noise", "medium", "lighting", "phase", "march", "camera", "output")
+GROUPS = ("model", "noise", "medium", "lighting", "environment", "phase", "march", "camera", "output")
 _VECTOR_SIZES = {"vec2": 2, "vec3": 3, "vec4": 4, "color": 3}
 
 
@@ -145,7 +145,8 @@ def _show(value: Any) -> str:
 
 
 _PHASES = ("hg", "two-lobe-hg", "draine", "jendersie-deon")
-VIEWS = ("final", "coverage", "type", "profile", "density", "transmittance", "single", "multiple", "ambient")
+VIEWS = ("final", "coverage", "type", "profile", "density", "transmittance", "single", "multiple", "ambient",
+         "atmosphere", "aerial", "shadow", "ground")
 
 
 def _p(name, type, default, group, doc, lo=None, hi=None, **kw) -> Param:
@@ -243,6 +244,20 @@ PARAMS: tuple[Param, ...] = (
     _p("blue_noise", "bool", True, "march",
        "Blue-noise jitter: b1, b2 offset the sample inside the pixel, b3 inside each segment "
        "(off: the centres of the N-rooks cell and of the sub-segment)."),
+    # -- Environment: the ground, the clouds' shadows and light shafts (docs/environment.md) ----------
+    _p("cloud_shadows", "bool", True, "environment",
+       "Cloud shadows: a Beer shadow map rendered from the sun over the region around the camera darkens the ground "
+       "(and, with light_shafts, the air) under each cloud.", kind="define"),
+    _p("shadow_extent", "float", 20000.0, "environment",
+       "Half-width of the square region around the camera that the cloud shadow map covers.", 2000.0, 200000.0,
+       unit="m", log=True, requires={"cloud_shadows": (True,)}),
+    _p("shadow_map_size", "int", 256, "environment", "Texels per side of the cloud shadow map.", 16, 2048,
+       requires={"cloud_shadows": (True,)}),
+    _p("shadow_steps", "int", 24, "environment", "Density samples of each shadow-map ray through the layer.", 2, 256,
+       requires={"cloud_shadows": (True,)}),
+    _p("light_shafts", "bool", True, "environment",
+       "Light shafts: the air's in-scattering of sunlight is masked by the cloud shadow map, so gaps between clouds "
+       "send visible rays.", kind="define", requires={"atmosphere": (True,), "cloud_shadows": (True,)}),
     # -- Camera ----------------------------------------------------------------------------------
     _p("camera_position", "vec3", (-2500.0, 800.0, 0.0), "camera", "Camera position (y is altitude).", -200000.0, 200000.0, unit="m"),
     _p("camera_target", "vec3", (-2500.0, 4500.0, -15000.0), "camera", "Point the camera looks at.", -200000.0, 200000.0, unit="m"),

@@ -21,9 +21,8 @@
 out vec4 o_shadow;
 
 void main() {
-    ivec2 size = textureSize(u_cloudShadowMap, 0);
-    ShadowFrame f = shadowFrame(size.x);
-    vec2 uv = gl_FragCoord.xy / vec2(size);
+    ShadowFrame f = shadowFrame();
+    vec2 uv = gl_FragCoord.xy / float(u_shadowMapSize);
     vec3 start = f.origin + f.l * f.far + ((2.0 * uv.x - 1.0) * f.x + (2.0 * uv.y - 1.0) * f.y) * u_shadowExtent;
     vec2 segment = layerSegment(start, -f.l, 4.0 * f.far);
     float sigmaT = u_sigmaS + u_sigmaA;

@@ -9,7 +9,7 @@
 
 float cloudShadowOpticalDepth(vec3 p) {
 #if CLOUD_SHADOWS
-    ShadowFrame f = shadowFrame(textureSize(u_cloudShadowMap, 0).x);
+    ShadowFrame f = shadowFrame();
     vec3 c = shadowCoordinates(f, p);
     if (any(lessThan(c.xy, vec2(0.0))) || any(greaterThan(c.xy, vec2(1.0)))) return 0.0;
     vec3 s = textureLod(u_cloudShadowMap, c.xy, 0.0).rgb;

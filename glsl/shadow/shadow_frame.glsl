@@ -4,7 +4,7 @@
 // ground point snapped to the texel grid (so that the map does not swim as the
 // camera moves), X, Y span the plane perpendicular to l, and e = u_shadowExtent.
 // Depth along a ray is measured from the plane through o + l D, D far enough
-// above the layer: d(p) = D - dot(p - o, l).
+// that every texel's ray starts above the layer: d(p) = D - dot(p - o, l).
 //
 // Reference: S. Hillaire, "Physically Based Sky, Atmosphere and Cloud Rendering in
 // Frostbite", SIGGRAPH 2016 course (the Beer shadow map); docs/environment.md.
@@ -21,18 +21,19 @@ struct ShadowFrame {
     float far;    // D
 };
 
-ShadowFrame shadowFrame(int mapSize) {
+ShadowFrame shadowFrame() {
     ShadowFrame f;
     f.l = sunDirection();
     // Below the horizon the map looks straight down: a sun there lights nothing anyway.
     if (f.l.y < 0.02) f.l = normalize(vec3(f.l.x, 0.02, f.l.z));
-    float texel = 2.0 * u_shadowExtent / float(mapSize);
+    float texel = 2.0 * u_shadowExtent / float(u_shadowMapSize);
     vec2 snapped = floor(u_cameraPosition.xz / texel) * texel;
     f.origin = vec3(snapped.x, 0.0, snapped.y);
     vec3 side = abs(f.l.y) > 0.999 ? vec3(1.0, 0.0, 0.0) : normalize(cross(vec3(0.0, 1.0, 0.0), f.l));
     f.x = side;
     f.y = cross(f.l, side);
-    f.far = (u_cloudTop + 1000.0) / f.l.y;
+    // Every texel's ray starts above the layer, the lowest corner of the tilted plane too.
+    f.far = (u_cloudTop + 1000.0 + u_shadowExtent * abs(f.y.y)) / f.l.y;
     return f;
 }
 
