@@ -28,7 +28,7 @@ from typing import Any, Iterable, Mapping
 
 from .errors import PlaygroundError
 
-GROUPS = ("model", "noise", "medium", "lighting", "phase", "march", "camera", "output")
+GROUPS = ("model", "noise", "medium", "lighting", "atmosphere", "phase", "march", "camera", "output")
 _VECTOR_SIZES = {"vec2": 2, "vec3": 3, "vec4": 4, "color": 3}
 
 
@@ -258,6 +258,43 @@ PARAMS: tuple[Param, ...] = (
        "How a reduced clouds pass is upsampled: bilinear, Catmull-Rom, or edge-aware (a joint bilateral on "
        "transmittance that keeps cloud edges sharpest).",
        kind="define", choices=("bilinear", "catmull-rom", "edge-aware"), requires={"render_scale": ("half", "quarter")}),
+    # -- Atmosphere: Hillaire's physical sky (EGSR 2020; docs/atmosphere.md) -----------------
+    _p("atmosphere", "bool", True, "atmosphere",
+       "Physical atmosphere (Hillaire's LUTs) for the sky, aerial perspective and ambient light (off: the gradient sky).",
+       kind="define"),
+    _p("rayleigh_scattering", "vec3", (5.802, 13.558, 33.1), "atmosphere",
+       "Rayleigh scattering coefficient at the ground, per colour channel (air molecules; no absorption).",
+       0.0, 100.0, unit="1/Mm", requires={"atmosphere": (True,)}),
+    _p("rayleigh_scale_height", "float", 8000.0, "atmosphere", "Scale height of the Rayleigh density exp(-h/H).",
+       1000.0, 30000.0, unit="m", requires={"atmosphere": (True,)}),
+    _p("mie_scattering", "float", 3.996, "atmosphere", "Mie (aerosol) scattering coefficient at the ground.",
+       0.0, 100.0, unit="1/Mm", requires={"atmosphere": (True,)}),
+    _p("mie_absorption", "float", 4.40, "atmosphere", "Mie (aerosol) absorption coefficient at the ground.",
+       0.0, 100.0, unit="1/Mm", requires={"atmosphere": (True,)}),
+    _p("mie_scale_height", "float", 1200.0, "atmosphere", "Scale height of the Mie density exp(-h/H).",
+       100.0, 10000.0, unit="m", requires={"atmosphere": (True,)}),
+    _p("mie_g", "float", 0.8, "atmosphere", "Asymmetry g of the aerosols' Cornette-Shanks phase function.",
+       -0.99, 0.99, requires={"atmosphere": (True,)}),
+    _p("ozone_absorption", "vec3", (0.650, 1.881, 0.085), "atmosphere",
+       "Ozone absorption coefficient at the peak of its tent profile, per colour channel.",
+       0.0, 10.0, unit="1/Mm", requires={"atmosphere": (True,)}),
+    _p("ozone_center", "float", 25000.0, "atmosphere", "Altitude of the peak of the ozone's tent profile.",
+       0.0, 80000.0, unit="m", requires={"atmosphere": (True,)}),
+    _p("ozone_width", "float", 15000.0, "atmosphere", "Half-width of the ozone's tent profile (0 at ozone_center +- this).",
+       1000.0, 50000.0, unit="m", requires={"atmosphere": (True,)}),
+    _p("ground_albedo", "color", (0.3, 0.3, 0.3), "atmosphere",
+       "Albedo of the ground (Lambertian), lighting the air and the clouds from below.", 0.0, 1.0,
+       requires={"atmosphere": (True,)}),
+    _p("atmosphere_height", "float", 100000.0, "atmosphere", "Height of the atmosphere's top above the ground.",
+       10000.0, 300000.0, unit="m", requires={"atmosphere": (True,)}),
+    _p("sun_angular_radius", "float", 0.2675, "atmosphere", "Angular radius of the sun's disc.",
+       0.05, 5.0, unit="deg", requires={"atmosphere": (True,)}),
+    _p("multiple_scattering_lut", "bool", True, "atmosphere",
+       "Hillaire's multiple-scattering LUT: orders 2 and up of the air's scattering (off: single scattering only).",
+       kind="define", requires={"atmosphere": (True,)}),
+    _p("aerial_perspective_distance", "float", 32000.0, "atmosphere",
+       "Distance of the aerial-perspective LUT's farthest slice (slices spaced quadratically).",
+       1000.0, 200000.0, unit="m", log=True, requires={"atmosphere": (True,)}),
 )
 
 BY_NAME: dict[str, Param] = {p.name: p for p in PARAMS}
