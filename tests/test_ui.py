@@ -36,13 +36,13 @@ def test_groups_follow_the_schema_and_hold_every_parameter_once():
 
 
 def test_a_new_parameter_in_a_new_group_still_gets_a_widget():
-    new = dataclasses.replace(schema.BY_NAME["coverage"], name="fog_density", group="atmosphere")
+    new = dataclasses.replace(schema.BY_NAME["coverage"], name="fog_density", group="haze")
     groups = ui.grouped(params=[*schema.PARAMS, new])
-    assert groups[-1][0] == "atmosphere" and [p.name for p in groups[-1][1]] == ["fog_density"]
+    assert groups[-1][0] == "haze" and [p.name for p in groups[-1][1]] == ["fog_density"]
 
 
 @pytest.mark.parametrize("query, want", [
-    ("sun", {"sun_elevation", "sun_azimuth", "sun_color", "sun_intensity"}),
+    ("sun", {"sun_elevation", "sun_azimuth", "sun_color", "sun_intensity", "sun_angular_radius"}),
     ("sun el", {"sun_elevation"}),
     ("SUN_EL", {"sun_elevation"}),
     ("nothing-like-this", set()),
