@@ -4,7 +4,10 @@ import numpy as np
 import pytest
 
 from playground import presets, schema
+from playground.noise import NoiseTextures
+from playground.probe import context, evaluate
 
+import march_reference
 from render_helpers import FAST, render, renderer
 
 SIZE = (64, 36)
@@ -32,14 +35,51 @@ def test_each_view_renders(view):
         assert not np.array_equal(image, render(preset_values("cumulus"), SIZE))
 
 
-def test_terms_add_up_to_the_final_clouds():
-    """single + multiple + ambient radiance = the clouds' in-scattered radiance (Hillaire is linear in S)."""
+#: A frame small and short enough for the numpy march: every step full (skip_empty off, the
+#: reference branch), one sample at each pixel's and each step's centre (no jitter), 8 km of
+#: ray in steps of 200 m that grow as 0.03 t beyond 6.7 km, and the early exit at T < 0.05.
+REFERENCE_FRAME = dict(blue_noise=False, taa_frames=1, skip_empty=False, max_distance=8000.0, step_size=200.0)
+REFERENCE_SIZE = (16, 9)
+
+
+@pytest.fixture(scope="module")
+def reference_march():
+    """The cumulus frame's clouds pass marched in numpy (tests/march_reference.py), on the
+    shader's referenceDensity probed at the reference's own sample points."""
+    values = preset_values("cumulus", **REFERENCE_FRAME)
+    noise = NoiseTextures.create(context(), values)
+    textures = {"u_baseNoise": noise.base, "u_detailNoise": noise.detail, "u_weatherMap": noise.weather}
+
+    def density(points):
+        p = points.astype(np.float32)
+        return evaluate("referenceDensity(vec3(x, y, z))", includes=["render/march.glsl"],
+                        uniforms={**schema.uniforms(values), "u_time": 0.0}, textures=textures,
+                        x=p[:, 0], y=p[:, 1], z=p[:, 2]).astype(np.float64)
+
+    try:
+        return values, march_reference.march(values, REFERENCE_SIZE, density)
+    finally:
+        noise.release()
+
+
+def test_the_march_matches_a_numpy_reference(reference_march):
+    """The final clouds and the single, multiple and ambient views, radiance and transmittance
+    per pixel, equal a numpy march of the same rays: Wrenninge's octaves with Jendersie and
+    d'Eon's phase, the graded ambient light, Hillaire's step and the early exit."""
+    values, want = reference_march
+    cloudy = want["final"][..., 3] < 0.5
+    assert cloudy.sum() >= 10 and want["exited"].sum() >= 5 and (cloudy & ~want["exited"]).any()
     r = renderer()
-    parts = []
-    for view in ("single", "multiple", "ambient", "final"):
-        r.render(preset_values("cumulus", view=view), SIZE)
-        parts.append(r.read_float("clouds")[..., :3])
-    np.testing.assert_allclose(parts[0] + parts[1] + parts[2], parts[3], rtol=1e-4, atol=1e-5)
+    for view in march_reference.TERMS:
+        r.render(schema.override(values, {"view": view}, "test"), REFERENCE_SIZE)
+        # Measured: the worst pixel is at 0.16 of this bound (|diff| <= 7.6e-7, float32 against
+        # float64). Planted once each, the worst pixel goes to (in multiples of the bound):
+        # the naive sum for Hillaire's step in the final view only 5.9e4 (L 0.542 -> 1.236);
+        # the final view's octaves from 1 instead of 0 5.7e3 (0.846 -> 0.745); the ambient
+        # graded mix(1, bottom, h) 5.6e4 (ambient view 0.192 -> 0.463); no early exit 2.1e4
+        # (T 0.038 -> 0.0007); Jendersie-d'Eon's HG and Draine weights swapped 2.4e3 (single
+        # 0.101 -> 0.109); octaves without c^i 4.2e4; each step sampled at its start 2.1e5.
+        np.testing.assert_allclose(r.read_float("clouds"), want[view], rtol=2e-5, atol=1e-6, err_msg=view)
 
 
 def test_map_views_are_the_maps():
