@@ -112,6 +112,8 @@ class ProgramState:
     sent: dict[str, Any] = field(default_factory=dict)
     #: names of the schema's uniforms the program reads (filled on first use by the pipeline)
     uses: tuple[str, ...] | None = None
+    #: names of the frame's uniforms it reads, schema's and built-in (what a cached pass keys on)
+    reads: tuple[str, ...] | None = None
 
     def release(self) -> None:
         self.vao.release()

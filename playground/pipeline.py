@@ -74,6 +74,7 @@ BUILTINS = """
 // ---- built-in, per frame ----
 uniform float u_time;        // seconds since the start [s]
 uniform vec2 u_resolution;   // size of the output frame [px]
+uniform vec2 u_targetSize;   // size of the target the pass draws into [px]
 uniform int u_frame;         // frame counter
 uniform float u_renderScale; // output pixels per clouds-pass pixel along each side (1, 2 or 4)
 uniform int u_taaFrames;     // N, frames of the temporal window
@@ -190,17 +191,42 @@ class PresentPass(Pass):
         return frame.output
 
 
+def _atmosphere(values: Mapping[str, Any]) -> bool:
+    return bool(values["atmosphere"])
+
+
 def default_passes() -> list[Pass]:
-    """The frame, in order: the cloud shadow map, clouds, resolve, present."""
+    """The frame, in order: the atmosphere's look-up tables (cached), the cloud shadow map, clouds,
+    resolve, the aerial-perspective volume, present."""
     noise = {"u_baseNoise": "noise.base", "u_detailNoise": "noise.detail", "u_weatherMap": "noise.weather"}
+    transmittance = {"u_transmittanceLut": "transmittance_lut"}
+    scattering = {**transmittance, "u_multiScatteringLut": "multiscattering_lut"}
+    shadow = {"u_cloudShadowMap": "cloud_shadow"}
     return [
+        # Hillaire's atmosphere (docs/atmosphere.md): each table is rebuilt only when what it reads changes.
+        Pass("transmittance_lut", "atmosphere/transmittance_lut.frag", size=(256, 64), cached=True,
+             enabled=_atmosphere),
+        Pass("multiscattering_lut", "atmosphere/multiscattering_lut.frag", inputs=transmittance, size=(32, 32),
+             cached=True, enabled=_atmosphere),
+        Pass("sky_view_lut", "atmosphere/sky_view_lut.frag", inputs=scattering, size=(192, 108), cached=True,
+             enabled=_atmosphere),
+        Pass("sky_ambient_lut", "atmosphere/sky_ambient_lut.frag", inputs=scattering, size=(3, 1), cached=True,
+             enabled=_atmosphere, filter=moderngl.NEAREST),
+        # The clouds' Beer shadow map from the sun (docs/environment.md).
         Pass("cloud_shadow", "shadow/cloud_shadow.frag", inputs=noise, cached=True,
              size=lambda v: (v["shadow_map_size"],) * 2, enabled=lambda v: v["cloud_shadows"]),
-        CloudsPass("clouds", "render/clouds.frag", inputs={**noise, "u_blueNoiseTexture": "blue_noise"},
+        CloudsPass("clouds", "render/clouds.frag",
+                   inputs={**noise, "u_blueNoiseTexture": "blue_noise", **transmittance,
+                           "u_skyAmbientLut": "sky_ambient_lut"},
                    size=Size.RENDER),
         ResolvePass("resolve", "render/resolve.frag", inputs={"u_depth": "depth"}, size=Size.RENDER),
-        PresentPass("present", "render/present.frag", inputs={"u_clouds": "resolve", "u_cloudDepth": "depth",
-                                                              "u_cloudShadowMap": "cloud_shadow"},
+        # The air between the camera and what it sees, 32 slices of 32x32 froxels, masked by the shadow map.
+        Pass("aerial_perspective_lut", "atmosphere/aerial_perspective_lut.frag", inputs={**scattering, **shadow},
+             size=(1024, 32), cached=True, enabled=_atmosphere),
+        PresentPass("present", "render/present.frag",
+                    inputs={"u_clouds": "resolve", "u_cloudDepth": "depth", **shadow, **transmittance,
+                            "u_skyViewLut": "sky_view_lut", "u_skyAmbientLut": "sky_ambient_lut",
+                            "u_aerialPerspectiveLut": "aerial_perspective_lut"},
                     size=Size.OUTPUT, dtype="f1"),
     ]
 
@@ -526,7 +552,10 @@ class Renderer:
                                     {**schema.defines(frame.values), **p.extra_defines(frame.values, frame)})
         fbo = p.output(self, frame)
         if p.cached:
-            key = (id(program), tuple(_hashable(frame.values[n]) for n in self._uses(program)),
+            state = self._states.get(program)
+            if state.reads is None:
+                state.reads = tuple(name for name in frame.uniforms if name in set(program))
+            key = (id(program), tuple(_hashable(frame.uniforms[n]) for n in state.reads),
                    tuple(frame.versions.get(s) for s in p.inputs.values()), fbo.size)
             if not p.needs_run(key):
                 p.publish(frame, fbo)
@@ -539,7 +568,8 @@ class Renderer:
         fbo.use()
         fbo.viewport = (0, 0, *fbo.size)
         with self._timed(p.name):
-            draw(self._states, program, {**frame.uniforms, **uniforms}, p.where(self.glsl_root))
+            draw(self._states, program, {**frame.uniforms, **uniforms, "u_targetSize": tuple(map(float, fbo.size))},
+                 p.where(self.glsl_root))
         p.ran(key if p.cached else None)
         p.publish(frame, fbo)
         frame.versions[p.name] = p.version

@@ -37,7 +37,7 @@ def render_lut(ctx, name, values, textures=None):
     size = SIZES[name]
     program, _ = compile_program(ctx, GLSL_ROOT / "common/fullscreen.vert", GLSL_ROOT / f"atmosphere/{name}.frag",
                                  virtual={"params.glsl": params_glsl()}, defines=schema.defines(values))
-    for key, value in {**schema.uniforms(values), "u_lutSize": size, "u_resolution": RESOLUTION}.items():
+    for key, value in {**schema.uniforms(values), "u_targetSize": size, "u_resolution": RESOLUTION}.items():
         if key in program:
             program[key].value = value
     for unit, (key, tex) in enumerate((textures or {}).items()):

@@ -9,7 +9,7 @@
 // V is sunVisibility (sun_visibility.glsl: the light shafts' shadow). The view
 // ray is cameraRay(uv) (render/camera.glsl: u_cameraPosition, u_cameraTarget,
 // u_fov and u_resolution's aspect). AERIAL_STEPS quadratically spaced steps.
-// Target: u_lutSize = (N S) x S texels (32 slices of 32x32: 1024x32), RGBA16F or
+// Target: u_targetSize = (N S) x S texels (32 slices of 32x32: 1024x32), RGBA16F or
 // RGBA32F; rgb = L, a = mean T. Reads u_transmittanceLut and u_multiScatteringLut.
 //
 // Reference: S. Hillaire, "A Scalable and Production Ready Sky and Atmosphere
@@ -25,15 +25,14 @@
 #define AERIAL_STEPS 16
 #endif
 
-uniform vec2 u_lutSize;  // size of the target [texels]
 
 layout(location = 0) out vec4 o_scattering;
 
 void main() {
-    float side = u_lutSize.y;
+    float side = u_targetSize.y;
     float slice = floor(gl_FragCoord.x / side);
     vec2 uv = vec2(gl_FragCoord.x - slice * side, gl_FragCoord.y) / side;
-    float distance = aerialSliceDistance(slice, u_lutSize.x / side);
+    float distance = aerialSliceDistance(slice, u_targetSize.x / side);
     Scattering s = integrateScattering(u_cameraPosition, cameraRay(uv), distance, sunDirection(), AERIAL_STEPS,
                                        SCATTER_MULTIPLE | SCATTER_SHADOWED);
     o_scattering = vec4(s.radiance, dot(s.transmittance, vec3(1.0 / 3.0)));

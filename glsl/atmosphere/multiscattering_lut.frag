@@ -8,7 +8,7 @@
 //
 // N = 64 directions of a stratified uniform sphere (8 x 8 in azimuth and cos);
 // each ray to the top or the ground in MULTISCATTERING_STEPS steps.
-// Target: u_lutSize texels (32x32), RGBA16F or RGBA32F; rgb = psi_ms, a = 1.
+// Target: u_targetSize texels (32x32), RGBA16F or RGBA32F; rgb = psi_ms, a = 1.
 // Reads u_transmittanceLut.
 //
 // Reference: S. Hillaire, "A Scalable and Production Ready Sky and Atmosphere
@@ -22,7 +22,6 @@
 #endif
 const int SQRT_DIRECTIONS = 8;
 
-uniform vec2 u_lutSize;  // size of the target [texels]
 
 layout(location = 0) out vec4 o_psi;
 
@@ -35,7 +34,7 @@ vec3 sphereDirection(int i, int j) {
 }
 
 void main() {
-    vec2 p = multiScatteringLutParams(texelToUnit(gl_FragCoord.xy / u_lutSize, u_lutSize));
+    vec2 p = multiScatteringLutParams(texelToUnit(gl_FragCoord.xy / u_targetSize, u_targetSize));
     vec3 x = vec3(0.0, max(p.x, 1.0), 0.0);  // a metre up: a ray from the ground itself must see the sky
     vec3 sunDir = vec3(sqrt(max(1.0 - p.y * p.y, 0.0)), p.y, 0.0);
     vec3 secondOrder = vec3(0.0), transfer = vec3(0.0);

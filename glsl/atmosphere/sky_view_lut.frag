@@ -6,7 +6,7 @@
 //   L(v) = integral T(c, x) (T_sun(x) (sigma_s,R p_R + sigma_s,M p_M) + sigma_s psi_ms(x)) dt
 //
 // SKY_VIEW_STEPS quadratically spaced steps (scattering.glsl); no sun disc, no ground.
-// Target: u_lutSize texels (192x108), RGBA16F or RGBA32F; rgb = L, a = 1.
+// Target: u_targetSize texels (192x108), RGBA16F or RGBA32F; rgb = L, a = 1.
 // Reads u_transmittanceLut and u_multiScatteringLut.
 //
 // Reference: S. Hillaire, "A Scalable and Production Ready Sky and Atmosphere
@@ -20,13 +20,12 @@
 #define SKY_VIEW_STEPS 40
 #endif
 
-uniform vec2 u_lutSize;  // size of the target [texels]
 
 layout(location = 0) out vec4 o_radiance;
 
 void main() {
     vec3 sunDir = sunDirection();
-    vec3 dir = skyViewLutDirection(texelToUnit(gl_FragCoord.xy / u_lutSize, u_lutSize), sunDir);
+    vec3 dir = skyViewLutDirection(texelToUnit(gl_FragCoord.xy / u_targetSize, u_targetSize), sunDir);
     Scattering s = integrateScattering(u_cameraPosition, dir, 1e30, sunDir, SKY_VIEW_STEPS, SCATTER_MULTIPLE);
     o_radiance = vec4(s.radiance, 1.0);
 }

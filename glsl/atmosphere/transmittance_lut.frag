@@ -4,7 +4,7 @@
 //
 //   T(h, mu) = exp(-sum_i sigma_t(h(t_i)) dt),  t_i the midpoints of TRANSMITTANCE_STEPS equal steps
 //
-// Target: u_lutSize texels (256x64 suggested), RGBA16F or RGBA32F; rgb = T, a = 1.
+// Target: u_targetSize texels (256x64 suggested), RGBA16F or RGBA32F; rgb = T, a = 1.
 //
 // Reference: S. Hillaire, "A Scalable and Production Ready Sky and Atmosphere
 // Rendering Technique", EGSR 2020, section 4; E. Bruneton, "Precomputed
@@ -17,7 +17,6 @@
 #define TRANSMITTANCE_STEPS 256
 #endif
 
-uniform vec2 u_lutSize;  // size of the target [texels]
 
 layout(location = 0) out vec4 o_transmittance;
 
@@ -34,6 +33,6 @@ vec3 opticalDepthToTop(float h, float mu) {
 }
 
 void main() {
-    vec2 p = transmittanceLutParams(texelToUnit(gl_FragCoord.xy / u_lutSize, u_lutSize));
+    vec2 p = transmittanceLutParams(texelToUnit(gl_FragCoord.xy / u_targetSize, u_targetSize));
     o_transmittance = vec4(exp(-opticalDepthToTop(p.x, p.y)), 1.0);
 }

@@ -1,4 +1,6 @@
-// The sun: direction from elevation and azimuth (clockwise from -z), and radiance.
+// The sun: direction from elevation and azimuth (clockwise from -z), and its
+// illuminance E above the atmosphere (sun_color * sun_intensity: with the
+// physical atmosphere the air colours it, and sun_color is a tint, white by default).
 
 #include "params.glsl"
 

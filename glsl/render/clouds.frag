@@ -30,7 +30,7 @@
 #include "jitter.glsl"
 #include "../model/density.glsl"
 #include "march.glsl"
-#include "../lighting/sun.glsl"
+#include "../lighting/sunlight.glsl"
 #include "../lighting/light_march.glsl"
 #include "../lighting/cloud_phase.glsl"
 #include "../lighting/multiple_scattering.glsl"
@@ -106,7 +106,7 @@ void main() {
     vec3 rd = cameraRay(uv);
     vec2 segment = layerSegment(ro, rd, u_maxDistance);
     vec3 sunDir = sunDirection();
-    vec3 sun = sunRadiance();
+    Sunlight light = raySunlight(ro + rd * segment.x, sunDir);  // E through the air, at the layer's base and top
     float cosTheta = dot(rd, sunDir);  // between the sunlight's and the scattered light's directions
     float sigmaT = u_sigmaS + u_sigmaA;
     vec3 abc = vec3(u_msA, u_msB, u_msC);
@@ -153,7 +153,7 @@ void main() {
   #else
             float tauSun = rho > 0.0 ? marchOpticalDepth(p, sunDir) : 0.0;
   #endif
-            vec3 source = inScatteredSource(p, rho, tauSun, cosTheta, sun, abc);
+            vec3 source = inScatteredSource(p, rho, tauSun, cosTheta, sunlightAt(light, layerFraction(p)), abc);
             float before = state.a;
             state = integrateStep(state, source, sigmaT * rho, dt, HILLAIRE != 0);
             depthSum += ts * (before - state.a);
@@ -180,7 +180,7 @@ void main() {
         float rho = referenceDensity(p);
         float tauSun = referenceOpticalDepth(p, sunDir);
   #endif
-        vec3 source = inScatteredSource(p, rho, tauSun, cosTheta, sun, abc);
+        vec3 source = inScatteredSource(p, rho, tauSun, cosTheta, sunlightAt(light, layerFraction(p)), abc);
         float before = state.a;
         state = integrateStep(state, source, sigmaT * rho, dt, HILLAIRE != 0);
         depthSum += ts * (before - state.a);
@@ -189,7 +189,7 @@ void main() {
 #endif
     float opacity = 1.0 - state.a;
     o_depth.r = opacity > 1e-4 ? depthSum / opacity : u_maxDistance;
-  #if VIEW == VIEW_FINAL || VIEW == VIEW_SINGLE || VIEW == VIEW_MULTIPLE || VIEW == VIEW_AMBIENT
+  #if VIEW == VIEW_FINAL || VIEW == VIEW_SINGLE || VIEW == VIEW_MULTIPLE || VIEW == VIEW_AMBIENT || VIEW == VIEW_AERIAL
     o_cloud = state;
   #else
     o_cloud = vec4(state.rgb, 0.0);

@@ -1,18 +1,35 @@
 #version 330 core
-// The present pass: clouds over the sky behind them (L = scattered + Tr * L0),
-// exposure, tone mapping and the sRGB encoding, at the output resolution.
-// A clouds pass at half or quarter resolution is upsampled here (render/upsample.glsl);
-// the sky is evaluated per output pixel, so it stays sharp at any render scale.
+// The present pass: what is behind the clouds, the clouds over it, the air in
+// front of both, then exposure, tone mapping and the sRGB encoding, at the output
+// resolution. A clouds pass at half or quarter resolution is upsampled here
+// (render/upsample.glsl); the sky and the ground are evaluated per output pixel,
+// so they stay sharp at any render scale.
+//
+// Behind the clouds, L0: the sky (the sky-view LUT and the sun's disc, which hold
+// the whole air along the ray), or the ground (lighting/ground.glsl) seen through
+// the air to it. Over it the clouds, whose light crosses the air in front of them
+// at the cloud's depth d_c (the opacity-weighted depth the clouds pass writes):
+//
+//   L = Tr_c L0 + T_air(d_c) L_c + S_air(d_c) (1 - Tr_c)
+//
+// (the air's in-scattering S_air in front of the cloud is already inside L0 where
+// the cloud lets L0 through). T_air, S_air: the aerial-perspective volume.
 // Debug views of a term's radiance skip the sky; views of a value in [0, 1]
-// (maps, profile, density, transmittance) show it as it is.
+// (maps, profile, density, transmittance, shadow) show it as it is.
+//
+// Reference: S. Hillaire, "A Scalable and Production Ready Sky and Atmosphere
+// Rendering Technique", EGSR 2020, sections 5.3-5.4; docs/environment.md.
 
 #include "params.glsl"
 #include "camera.glsl"
 #include "upsample.glsl"
-#include "../lighting/sky.glsl"
+#include "../lighting/ground.glsl"
+#include "../atmosphere/background.glsl"
+#include "../atmosphere/aerial_perspective.glsl"
 #include "../common/tone_mapping.glsl"
 
-uniform sampler2D u_clouds;  // the resolved window at the render resolution
+uniform sampler2D u_clouds;      // the resolved window at the render resolution
+uniform sampler2D u_cloudDepth;  // the clouds' depth [m] at the render resolution (this frame's)
 
 out vec4 o_color;
 
@@ -44,11 +61,43 @@ vec4 cloudsAt(vec2 fragCoord) {
 #endif
 }
 
+// The air between the camera and distance d along the ray of uv: (in-scattered radiance, transmittance).
+vec4 airTo(vec2 uv, float d) {
+#if ATMOSPHERE
+    vec4 ap = aerialPerspective(uv, d);
+    return vec4(ap.rgb * sunRadiance(), ap.a);
+#else
+    return vec4(0.0, 0.0, 0.0, 1.0);
+#endif
+}
+
 void main() {
     vec2 uv = gl_FragCoord.xy / u_resolution;
     vec4 clouds = cloudsAt(gl_FragCoord.xy);
+    vec3 ro = u_cameraPosition, rd = cameraRay(uv), sunDir = sunDirection();
+    float tGround = groundDistance(ro, rd);
+    vec3 pGround = ro + rd * max(tGround, 0.0);
+#if VIEW == VIEW_FINAL || VIEW == VIEW_AERIAL
+    // The clouds' depth, from the clouds pass's own pixel (a depth is not to be filtered across edges).
+    float depth = texelFetch(u_cloudDepth, ivec2(gl_FragCoord.xy / u_renderScale), 0).r;
+    vec4 airCloud = airTo(uv, min(depth, u_maxDistance));
+    vec4 airGround = airTo(uv, tGround);
+#endif
 #if VIEW == VIEW_FINAL
-    o_color = vec4(displayed(clouds.rgb + clouds.a * skyRadiance(cameraRay(uv))), 1.0);
+    vec3 behind = tGround > 0.0 ? groundRadiance(pGround, sunDir) * airGround.a + airGround.rgb : backgroundRadiance(rd);
+    vec3 radiance = clouds.a * behind + airCloud.a * clouds.rgb + (1.0 - clouds.a) * airCloud.rgb;
+    o_color = vec4(displayed(radiance), 1.0);
+#elif VIEW == VIEW_ATMOSPHERE
+    o_color = vec4(displayed(backgroundRadiance(rd)), 1.0);
+#elif VIEW == VIEW_AERIAL
+    // What the air adds in front of what is seen: the cloud where there is one, else the ground.
+    float seen = 1.0 - clouds.a;
+    vec3 added = tGround > 0.0 ? mix(airGround.rgb, airCloud.rgb, seen) : airCloud.rgb * seen;
+    o_color = vec4(displayed(added), 1.0);
+#elif VIEW == VIEW_GROUND
+    o_color = vec4(displayed(tGround > 0.0 ? groundRadiance(pGround, sunDir) : vec3(0.0)), 1.0);
+#elif VIEW == VIEW_SHADOW
+    o_color = vec4(vec3(tGround > 0.0 ? cloudShadow(pGround) : 0.0), 1.0);
 #elif VIEW == VIEW_SINGLE || VIEW == VIEW_MULTIPLE || VIEW == VIEW_AMBIENT
     o_color = vec4(displayed(clouds.rgb), 1.0);
 #else
