@@ -8,6 +8,7 @@ that caused it rather than on the next one.
 
 from __future__ import annotations
 
+import os
 from typing import Callable, Iterator
 
 import moderngl
@@ -15,6 +16,23 @@ import numpy as np
 import pytest
 
 from playground.probe import context, evaluate
+
+
+@pytest.fixture(scope="session", autouse=True)
+def temporary_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    """Generated noise and blue noise go to a folder of this session, never the user's ~/.cache.
+
+    Autouse and session-scoped, so it is set before any renderer or context fixture runs; set in
+    ``os.environ``, so a subprocess started with the inherited environment uses it too.
+    """
+    folder = str(tmp_path_factory.mktemp("cache"))
+    before = os.environ.get("CLOUD_PLAYGROUND_CACHE")
+    os.environ["CLOUD_PLAYGROUND_CACHE"] = folder
+    yield folder
+    if before is None:
+        os.environ.pop("CLOUD_PLAYGROUND_CACHE", None)
+    else:
+        os.environ["CLOUD_PLAYGROUND_CACHE"] = before
 
 
 @pytest.fixture(scope="session")
@@ -44,7 +62,6 @@ def probe(ctx: moderngl.Context) -> Callable[..., np.ndarray]:
 # ---- Window tests (playground.window): a display, an App per test, and the probes' EGL context ------------
 
 import ctypes  # noqa: E402
-import os  # noqa: E402
 import select  # noqa: E402
 import shutil  # noqa: E402
 import subprocess  # noqa: E402
