@@ -96,6 +96,17 @@ class Expanded:
     files: tuple[str, ...]  # source id -> file path (or "<name>" for a virtual file)
 
 
+@dataclass
+class _Frame:
+    """A file being expanded: its lines and the next one to read."""
+
+    key: str
+    sid: int
+    lines: list[str]
+    here: Path | None  # folder its includes are looked up in first (None for a virtual file)
+    next: int = 0
+
+
 def _read(path: Path, chain: list[str]) -> str:
     try:
         return path.read_text(encoding="utf-8")
@@ -139,36 +150,55 @@ def expand(
     files: list[str] = []
     out: list[str] = []
     done: set[str] = set()
+    # An explicit stack of the files being read (the include chain), so that no depth of
+    # includes is limited by Python's recursion limit.
+    stack: list[_Frame] = []
 
-    def source_id(key: str) -> int:
+    def enter(key: str, text: str, here: Path | None) -> None:
         files.append(key)
-        return len(files) - 1
+        stack.append(_Frame(key, len(files) - 1, text.splitlines(), here))
+        out.append(_line_directive(1, len(files) - 1))
 
-    def emit(key: str, text: str, chain: list[str], here: Path | None) -> None:
-        sid = source_id(key)
-        out.append(_line_directive(1, sid))
-        for number, line in enumerate(text.splitlines(), start=1):
-            m = _INCLUDE.match(line)
-            if not m:
-                if _VERSION.match(line) and chain[:-1]:
-                    raise IncludeError(f"{display_path(key)}:{number}: #version is only allowed in the root shader{_chain_text(chain)}")
-                out.append(line)
+    def step(frame: _Frame, chain: list[str]) -> None:
+        """Emit the frame's next line, or enter the file it includes."""
+        number, line = frame.next + 1, frame.lines[frame.next]
+        frame.next += 1
+        m = _INCLUDE.match(line)
+        if not m:
+            if _VERSION.match(line) and len(chain) > 1:
+                raise IncludeError(f"{display_path(frame.key)}:{number}: #version is only allowed in the root shader{_chain_text(chain)}")
+            out.append(line)
+            return
+        name = m.group(1)
+        target = _resolve(name, frame.here, search, virtual)
+        where = f"{display_path(frame.key)}:{number}"
+        if target is None:
+            raise IncludeError(f'{where}: cannot find include "{name}"{_chain_text(chain)}')
+        if isinstance(target, Path) and not _inside(target, allowed):
+            raise IncludeError(f'{where}: include "{name}" leaves the shader roots{_chain_text(chain)}')
+        tkey = str(target) if isinstance(target, Path) else f"<{name}>"
+        if tkey in chain:
+            raise IncludeError(f'{where}: include cycle{_chain_text(chain + [tkey])}')
+        if tkey in done:
+            out.append(_line_directive(number + 1, frame.sid))
+            return
+        done.add(tkey)
+        body = _read(target, chain + [tkey]) if isinstance(target, Path) else virtual[name]
+        enter(tkey, body, target.parent if isinstance(target, Path) else None)
+
+    def run() -> None:
+        chain = [f.key for f in stack]
+        while stack:
+            frame = stack[-1]
+            if frame.next < len(frame.lines):
+                step(frame, chain)
+                if stack[-1] is not frame:
+                    chain.append(stack[-1].key)
                 continue
-            name = m.group(1)
-            target = _resolve(name, here, search, virtual)
-            where = f"{display_path(key)}:{number}"
-            if target is None:
-                raise IncludeError(f'{where}: cannot find include "{name}"{_chain_text(chain)}')
-            if isinstance(target, Path) and not _inside(target, allowed):
-                raise IncludeError(f'{where}: include "{name}" leaves the shader roots{_chain_text(chain)}')
-            tkey = str(target) if isinstance(target, Path) else f"<{name}>"
-            if tkey in chain:
-                raise IncludeError(f'{where}: include cycle{_chain_text(chain + [tkey])}')
-            if tkey not in done:
-                done.add(tkey)
-                body = _read(target, chain + [tkey]) if isinstance(target, Path) else virtual[name]
-                emit(tkey, body, chain + [tkey], target.parent if isinstance(target, Path) else None)
-            out.append(_line_directive(number + 1, sid))
+            stack.pop()
+            chain.pop()
+            if stack:  # back in the includer, on the line after its #include
+                out.append(_line_directive(stack[-1].next + 1, stack[-1].sid))
 
     key = str(root_path)
     done.add(key)
@@ -182,7 +212,8 @@ def expand(
         lines[first] = ""
     for name, value in (defines or {}).items():
         header.append(f"#define {name} {_define_value(value)}")
-    emit(key, "\n".join(lines), [key], root_path.parent)
+    enter(key, "\n".join(lines), root_path.parent)
+    run()
     return Expanded("\n".join(header + out) + "\n", tuple(files))
 
 

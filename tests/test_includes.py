@@ -151,3 +151,18 @@ def test_expand_command_prints_the_expanded_source(capsys):
     assert out.startswith("#version 330 core\n#define PHASE_FUNCTION 3\n")
     assert "uniform float u_exposure;" in out  # the generated params.glsl
     assert "vec3 toneMapAces(vec3 x)" in out and "#line 1 " in out
+
+
+def test_an_include_chain_1000_files_deep_expands_and_maps_its_deepest_error(tmp_path):
+    """Expansion keeps its own stack: the depth of a chain is not bounded by Python's recursion limit."""
+    depth = 1000
+    for k in range(depth - 1):
+        write(tmp_path, f"chain/f{k}.glsl", f'#include "f{k + 1}.glsl"\nfloat f{k}() {{ return 1.0; }}\n')
+    deepest = write(tmp_path, f"chain/f{depth - 1}.glsl", "float good() { return 1.0; }\nfloat broken() { return undefinedThing; }\n")
+    frag = write(tmp_path, "main.frag", '#version 330 core\n#include "chain/f0.glsl"\nout vec4 o;\nvoid main() { o = vec4(broken()); }\n')
+    out = expand(frag)
+    assert len(out.files) == depth + 1 and out.files[-1] == str(deepest.resolve())
+    with pytest.raises(ShaderError) as err:
+        compile_program(context(), GLSL_ROOT / "common/fullscreen.vert", frag)
+    first = err.value.diagnostics[0]
+    assert (first.path, first.line) == (str(deepest.resolve()), 2), str(err.value)
