@@ -3,12 +3,14 @@
 ``#include "path.glsl"`` is resolved relative to the including file, then each
 shader root in order; each file is included once; a cycle, a missing file or a
 path that leaves the shader roots is an error naming the include chain. The
-expanded source carries ``#line <n> <id>`` on entering and leaving each file,
-with integer source ids (Mesa rejects names), and :func:`map_log` turns the
-Mesa, NVIDIA and AMD/Intel error formats back into ``file:line`` messages.
-Mesa reports some errors with source string 0 whatever the ``#line``, so the
-id is also carried in the line number itself (``id * LINE_STRIDE + line``),
-which every driver reports faithfully.
+expanded source is mapped back by a table from each of its own (physical) lines
+to the file and line it came from, and :func:`map_log` turns the Mesa, NVIDIA and
+AMD/Intel error formats back into ``file:line`` messages through it. Every
+driver reports the physical line faithfully, while Mesa reports some errors with
+source string 0 whatever ``#line`` says, so the reported source id is never
+needed; a ``#line <physical line> <source id>`` directive still marks where
+each file's text starts, for a reader of the expanded source. No line count can
+overflow the table (a source id carried in the line number once did).
 
 :class:`ProgramCache` compiles one program per (shader files, define set) and,
 for hot reload, keeps the last good program when an edit breaks it.
@@ -16,6 +18,8 @@ for hot reload, keeps the last good program when an edit breaks it.
 
 from __future__ import annotations
 
+import bisect
+import math
 import os
 import re
 import time
@@ -40,14 +44,6 @@ _LOG_FORMATS = (
     re.compile(r"^(?P<src>\d+)\((?P<line>\d+)\)\s*:\s*(?P<sev>error|warning)\s*(?P<msg>.*)$", re.I),
     re.compile(r"^(?P<sev>ERROR|WARNING):\s*(?P<src>\d+):(?P<line>\d+):\s*(?P<msg>.*)$", re.I),
 )
-
-
-#: Line numbers of source id k start at k * LINE_STRIDE (see the module docstring).
-LINE_STRIDE = 1_000_000
-
-
-def _line_directive(line: int, sid: int) -> str:
-    return f"#line {sid * LINE_STRIDE + line} {sid}"
 
 
 def display_path(path: Path | str) -> str:
@@ -90,10 +86,24 @@ class IncludeError(ShaderError):
 
 @dataclass(frozen=True)
 class Expanded:
-    """An expanded shader: the text the driver sees and the source-id table."""
+    """An expanded shader: the text the driver sees and the table that maps it back."""
 
     text: str
     files: tuple[str, ...]  # source id -> file path (or "<name>" for a virtual file)
+    #: (first physical line, source id, its line in that file) of each run of consecutive lines
+    segments: tuple[tuple[int, int, int], ...] = ()
+
+    def locate(self, physical: int) -> tuple[str, int]:
+        """The file and line that line ``physical`` (from 1) of :attr:`text` came from."""
+        return _locate(self.files, self.segments, physical)
+
+
+def _locate(files: tuple[str, ...], segments: tuple[tuple[int, int, int], ...], physical: int) -> tuple[str, int]:
+    at = bisect.bisect_right(segments, (physical, math.inf)) - 1
+    if at < 0:
+        return files[0], physical
+    first, sid, line = segments[at]
+    return files[sid], line + physical - first
 
 
 @dataclass
@@ -131,7 +141,7 @@ def expand(
     virtual: Mapping[str, str] | None = None,
     defines: Mapping[str, object] | None = None,
 ) -> Expanded:
-    """Expand the includes of a shader file into one source with ``#line`` directives.
+    """Expand the includes of a shader file into one source and the table mapping it back.
 
     Parameters
     ----------
@@ -141,80 +151,99 @@ def expand(
         root is always last. An include may not resolve outside these roots.
     virtual : generated files by include name (``"params.glsl"``), used when no
         real file of that name is found.
-    defines : ``#define NAME value`` lines inserted after ``#version``.
+    defines : ``#define NAME value`` lines inserted after ``#version`` (mapped
+        to the file ``<defines>``).
     """
-    root_path = Path(path).resolve()
-    search = [Path(r).resolve() for r in roots] + [GLSL_ROOT.resolve()]
-    allowed = search + [root_path.parent]
-    virtual = dict(virtual or {})
-    files: list[str] = []
-    out: list[str] = []
-    done: set[str] = set()
-    # An explicit stack of the files being read (the include chain), so that no depth of
-    # includes is limited by Python's recursion limit.
-    stack: list[_Frame] = []
+    return _Expander(Path(path).resolve(), roots, dict(virtual or {}), dict(defines or {})).run()
 
-    def enter(key: str, text: str, here: Path | None) -> None:
-        files.append(key)
-        stack.append(_Frame(key, len(files) - 1, text.splitlines(), here))
-        out.append(_line_directive(1, len(files) - 1))
 
-    def step(frame: _Frame, chain: list[str]) -> None:
+class _Expander:
+    """One expansion: an explicit stack of the files being read (the include chain), so
+    that no depth of includes is limited by Python's recursion limit."""
+
+    def __init__(self, root: Path, roots: Iterable[Path | str], virtual: dict, defines: dict) -> None:
+        self.root = root
+        self.search = [Path(r).resolve() for r in roots] + [GLSL_ROOT.resolve()]
+        self.allowed = self.search + [root.parent]
+        self.virtual, self.defines = virtual, defines
+        self.files: list[str] = []
+        self.out: list[str] = []
+        self.segments: list[tuple[int, int, int]] = []
+        self.done: set[str] = set()
+        self.stack: list[_Frame] = []
+        self.chain: list[str] = []  # the keys of the stack, for messages and cycles
+
+    def run(self) -> Expanded:
+        key = str(self.root)
+        self.done.add(key)
+        lines = _read(self.root, [key]).splitlines()
+        first = next((i for i, line in enumerate(lines) if line.strip()), None)
+        version, version_line = GLSL_VERSION, None
+        if first is not None and _VERSION.match(lines[first]):
+            version, version_line = lines[first].strip(), first + 1
+            lines[first] = ""  # keeps the body's line numbers
+        self._enter(key, lines, self.root.parent)
+        self.out.append(version)
+        if version_line is not None:
+            self.segments.append((1, 0, version_line))
+        if self.defines:
+            self.files.append("<defines>")
+            self.segments.append((2, len(self.files) - 1, 1))
+            self.out += [f"#define {name} {_define_value(value)}" for name, value in self.defines.items()]
+        while self.stack:
+            frame = self.stack[-1]
+            if frame.next < len(frame.lines):
+                self._step(frame)
+            else:
+                self.stack.pop()
+                self.chain.pop()
+        return Expanded("\n".join(self.out) + "\n", tuple(self.files), tuple(self.segments))
+
+    def _enter(self, key: str, lines: list[str], here: Path | None) -> None:
+        self.files.append(key)
+        self.stack.append(_Frame(key, len(self.files) - 1, lines, here))
+        self.chain.append(key)
+
+    def _emit(self, sid: int, number: int, line: str) -> None:
+        """Append line ``number`` of source ``sid``; a line that does not follow on from the
+        one before (in a new file, or after an include) starts a new segment of the table."""
+        physical = len(self.out) + 1
+        if self.segments:
+            first, last_sid, last_line = self.segments[-1]
+            if last_sid == sid and last_line + physical - first == number:
+                self.out.append(line)
+                return
+        self.out.append(f"#line {physical + 1} {sid}")
+        self.segments.append((physical + 1, sid, number))
+        self.out.append(line)
+
+    def _step(self, frame: _Frame) -> None:
         """Emit the frame's next line, or enter the file it includes."""
         number, line = frame.next + 1, frame.lines[frame.next]
         frame.next += 1
         m = _INCLUDE.match(line)
         if not m:
-            if _VERSION.match(line) and len(chain) > 1:
-                raise IncludeError(f"{display_path(frame.key)}:{number}: #version is only allowed in the root shader{_chain_text(chain)}")
-            out.append(line)
+            if _VERSION.match(line) and len(self.chain) > 1:
+                raise IncludeError(f"{display_path(frame.key)}:{number}: #version is only allowed in the root shader{_chain_text(self.chain)}")
+            self._emit(frame.sid, number, line)
             return
         name = m.group(1)
-        target = _resolve(name, frame.here, search, virtual)
+        target = _resolve(name, frame.here, self.search, self.virtual)
         where = f"{display_path(frame.key)}:{number}"
         if target is None:
-            raise IncludeError(f'{where}: cannot find include "{name}"{_chain_text(chain)}')
-        if isinstance(target, Path) and not _inside(target, allowed):
-            raise IncludeError(f'{where}: include "{name}" leaves the shader roots{_chain_text(chain)}')
+            raise IncludeError(f'{where}: cannot find include "{name}"{_chain_text(self.chain)}')
+        if isinstance(target, Path) and not _inside(target, self.allowed):
+            raise IncludeError(f'{where}: include "{name}" leaves the shader roots{_chain_text(self.chain)}')
         tkey = str(target) if isinstance(target, Path) else f"<{name}>"
-        if tkey in chain:
-            raise IncludeError(f'{where}: include cycle{_chain_text(chain + [tkey])}')
-        if tkey in done:
-            out.append(_line_directive(number + 1, frame.sid))
+        if tkey in self.chain:
+            raise IncludeError(f'{where}: include cycle{_chain_text(self.chain + [tkey])}')
+        if tkey in self.done:
             return
-        done.add(tkey)
-        body = _read(target, chain + [tkey]) if isinstance(target, Path) else virtual[name]
-        enter(tkey, body, target.parent if isinstance(target, Path) else None)
-
-    def run() -> None:
-        chain = [f.key for f in stack]
-        while stack:
-            frame = stack[-1]
-            if frame.next < len(frame.lines):
-                step(frame, chain)
-                if stack[-1] is not frame:
-                    chain.append(stack[-1].key)
-                continue
-            stack.pop()
-            chain.pop()
-            if stack:  # back in the includer, on the line after its #include
-                out.append(_line_directive(stack[-1].next + 1, stack[-1].sid))
-
-    key = str(root_path)
-    done.add(key)
-    text = _read(root_path, [key])
-    lines = text.splitlines()
-    first = next((i for i, line in enumerate(lines) if line.strip()), None)
-    header = [GLSL_VERSION]
-    if first is not None and _VERSION.match(lines[first]):
-        header = [lines[first].strip()]
-        # Keep line numbers: the version line becomes blank in the body.
-        lines[first] = ""
-    for name, value in (defines or {}).items():
-        header.append(f"#define {name} {_define_value(value)}")
-    enter(key, "\n".join(lines), root_path.parent)
-    run()
-    return Expanded("\n".join(header + out) + "\n", tuple(files))
+        self.done.add(tkey)
+        if isinstance(target, Path):
+            self._enter(tkey, _read(target, self.chain + [tkey]).splitlines(), target.parent)
+        else:
+            self._enter(tkey, self.virtual[name].splitlines(), None)
 
 
 def _define_value(value: object) -> str:
@@ -231,19 +260,26 @@ def _resolve(name: str, here: Path | None, search: list[Path], virtual: Mapping[
     return name if name in virtual else None
 
 
-def map_log(log: str, files: tuple[str, ...]) -> list[Diagnostic]:
-    """Parse a driver's compile log into diagnostics at the right file and line."""
+def map_log(log: str, files: tuple[str, ...], segments: tuple[tuple[int, int, int], ...] = ()) -> list[Diagnostic]:
+    """Parse a driver's compile log into diagnostics at the right file and line.
+
+    With ``segments`` (from :class:`Expanded`) the reported line is a line of the
+    expanded source, mapped back through the table whatever source id the
+    driver reports; without, the source id indexes ``files`` and the line is taken as it is.
+    """
     found = []
     for raw in log.splitlines():
         line = raw.strip()
         for pattern in _LOG_FORMATS:
             m = pattern.match(line)
             if m:
-                number = int(m.group("line"))
-                sid = number // LINE_STRIDE if number >= LINE_STRIDE else int(m.group("src"))
-                path = files[sid] if sid < len(files) else f"<source {sid}>"
+                number, sid = int(m.group("line")), int(m.group("src"))
+                if segments:
+                    path, number = _locate(files, segments, number)
+                else:
+                    path = files[sid] if sid < len(files) else f"<source {sid}>"
                 col = m.groupdict().get("col")
-                found.append(Diagnostic(path, number % LINE_STRIDE, int(col) if col else None,
+                found.append(Diagnostic(path, number, int(col) if col else None,
                                         m.group("sev").lower(), m.group("msg").strip()))
                 break
     return found
@@ -282,9 +318,10 @@ def compile_program(
             # moderngl prefixes each stage's log with its stage name.
             part = log.split(stage, 1)[1] if stage in log else ""
             part = re.split(r"\n(vertex|fragment|geometry)_shader\n", part)[0]
-            diags += map_log(part, expanded.files)
+            diags += map_log(part, expanded.files, expanded.segments)
         if not diags:
-            diags = map_log(log, stages["fragment_shader"].files)
+            stage = stages["fragment_shader"]
+            diags = map_log(log, stage.files, stage.segments)
         errors = [d for d in diags if d.severity == "error"] or diags
         if errors:
             raise ShaderError(str(errors[0]), errors) from None

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from playground.probe import context
-from playground.shaders import (LINE_STRIDE, Diagnostic, IncludeError, ShaderError, compile_program, display_path, expand,
+from playground.shaders import (Diagnostic, IncludeError, ShaderError, compile_program, display_path, expand,
                                 map_log)
 from playground import GLSL_ROOT
 
@@ -34,11 +34,23 @@ def test_each_file_is_included_once_and_lines_are_mapped(tmp_path):
     assert out.files == tuple(str(p.resolve()) for p in (root, tmp_path / "lib/a.glsl", tmp_path / "lib/b.glsl"))
     lines = out.text.splitlines()
     assert lines[0] == "#version 330 core"
-    # Entering a file starts it at line 1 of its id; leaving returns to the next line of the includer.
-    # (The id is carried in the line number too: id * LINE_STRIDE + line, since Mesa
-    # reports some errors under source 0 whatever the #line says.)
-    assert lines[lines.index("float a() { return 1.0; }") - 1] == f"#line {LINE_STRIDE + 1} 1"
-    assert "#line 3 0" in lines and "#line 4 0" in lines
+    # Every line of the expanded text maps back to the file and line that hold the same text
+    # (the files read independently here); only the #line markers are the expander's own, and the
+    # root's #version line, moved to the top, leaves a blank line at its place.
+    for physical, text in enumerate(lines[1:], start=2):
+        if text.startswith("#line "):
+            continue
+        path, line = out.locate(physical)
+        source = Path(path).read_text().splitlines()[line - 1]
+        assert source == text or (source == "#version 330 core" and text == ""), (physical, text, path, line)
+    # Each file's text starts after a marker naming its physical line and source id.
+    at = lines.index("float a() { return 1.0; }")
+    assert lines[at - 1] == f"#line {at + 1} 1"
+    assert out.locate(at + 1) == (str((tmp_path / "lib/a.glsl").resolve()), 1)
+    # The line after the second include is root line 4, and the skipped "#include a.glsl" of b.glsl
+    # leaves b.glsl's line 2 at its place.
+    assert out.locate(lines.index("out vec4 o;") + 1) == (str(root.resolve()), 4)
+    assert out.locate(lines.index("float b() { return a(); }") + 1) == (str((tmp_path / "lib/b.glsl").resolve()), 2)
 
 
 def test_include_searches_the_including_folder_then_the_roots(tmp_path):
@@ -137,10 +149,16 @@ def test_driver_log_formats(log, want):
     assert map_log(log, FILES) == [Diagnostic(*want)]
 
 
-def test_the_line_number_carries_the_source_id():
-    """Mesa sometimes says source 0 for an error in another file; the line number decides."""
-    log = f"0:{2 * LINE_STRIDE + 3}(25): error: `undefinedThing' undeclared"
-    assert map_log(log, FILES) == [Diagnostic("/lib/noise.glsl", 3, 25, "error", "`undefinedThing' undeclared")]
+def test_the_driver_line_maps_through_the_table_whatever_source_id_it_reports(tmp_path):
+    """Mesa sometimes says source 0 for an error in another file; the physical line decides."""
+    lib = write(tmp_path, "lib.glsl", "float a;\nfloat b;\nfloat c = undefinedThing;\n")
+    root = write(tmp_path, "main.frag", '#version 330 core\n#include "lib.glsl"\nout vec4 o;\n')
+    out = expand(root, defines={"HILLAIRE": 1})
+    physical = out.text.splitlines().index("float c = undefinedThing;") + 1
+    for sid in (0, 1, 5):
+        log = f"{sid}:{physical}(11): error: `undefinedThing' undeclared"
+        assert map_log(log, out.files, out.segments) == [Diagnostic(str(lib.resolve()), 3, 11, "error", "`undefinedThing' undeclared")]
+    assert out.locate(2) == ("<defines>", 1) and out.text.splitlines()[1] == "#define HILLAIRE 1"
 
 
 def test_expand_command_prints_the_expanded_source(capsys):
@@ -150,7 +168,7 @@ def test_expand_command_prints_the_expanded_source(capsys):
     out = capsys.readouterr().out
     assert out.startswith("#version 330 core\n#define PHASE_FUNCTION 3\n")
     assert "uniform float u_exposure;" in out  # the generated params.glsl
-    assert "vec3 toneMapAces(vec3 x)" in out and "#line 1 " in out
+    assert "vec3 toneMapAces(vec3 x)" in out and "\n#line " in out
 
 
 def test_an_include_chain_1000_files_deep_expands_and_maps_its_deepest_error(tmp_path):
@@ -166,3 +184,23 @@ def test_an_include_chain_1000_files_deep_expands_and_maps_its_deepest_error(tmp
         compile_program(context(), GLSL_ROOT / "common/fullscreen.vert", frag)
     first = err.value.diagnostics[0]
     assert (first.path, first.line) == (str(deepest.resolve()), 2), str(err.value)
+
+
+def test_an_error_on_the_last_line_of_a_1_2_million_line_include_names_that_file_and_line(tmp_path):
+    """No line count overflows the mapping (a stride of 10^6 lines per source id once did)."""
+    n = 1_200_000
+    big = tmp_path / "lib/big.glsl"
+    big.parent.mkdir()
+    big.write_text("//\n" * (n - 1) + "float broken() { return undefinedThing; }\n")
+    frag = write(tmp_path, "main.frag", '#version 330 core\n#include "lib/big.glsl"\nout vec4 o;\nvoid main() { o = vec4(broken()); }\n')
+    with pytest.raises(ShaderError) as err:
+        compile_program(context(), GLSL_ROOT / "common/fullscreen.vert", frag)
+    first = err.value.diagnostics[0]
+    # Measured: the old stride reported <source 2>:200000; a table off by one line reports 1200001.
+    assert (first.path, first.line) == (str(big.resolve()), n), str(err.value)
+    # The driver's line is the expanded source's own line, whatever source id it reports with it.
+    out = expand(frag)
+    physical = out.text.splitlines().index("float broken() { return undefinedThing; }") + 1
+    for sid in (0, 1, 7):
+        assert map_log(f"{sid}:{physical}(25): error: `x' undeclared", out.files, out.segments) == [
+            Diagnostic(str(big.resolve()), n, 25, "error", "`x' undeclared")]
