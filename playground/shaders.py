@@ -19,6 +19,7 @@ for hot reload, keeps the last good program when an edit breaks it.
 from __future__ import annotations
 
 import bisect
+import codecs
 import math
 import os
 import re
@@ -118,12 +119,23 @@ class _Frame:
 
 
 def _read(path: Path, chain: list[str]) -> str:
+    """A shader file's text: a leading UTF-8 byte order mark is dropped (editors on Windows
+    write one, and the compiler would take it for a stray token), a NUL byte is refused at its
+    line (the driver would cut the source there and report a missing main() instead)."""
+    where = display_path(path)
     try:
-        return path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as exc:
-        raise IncludeError(f"{display_path(path)}: not UTF-8 text (byte {exc.start}){_chain_text(chain)}") from None
+        data = path.read_bytes()
     except OSError as exc:
-        raise IncludeError(f"{display_path(path)}: cannot read ({exc.strerror}){_chain_text(chain)}") from None
+        raise IncludeError(f"{where}: cannot read ({exc.strerror}){_chain_text(chain)}") from None
+    start = len(codecs.BOM_UTF8) if data.startswith(codecs.BOM_UTF8) else 0
+    nul = data.find(b"\0", start)
+    if nul >= 0:
+        line = data.count(b"\n", 0, nul) + 1
+        raise IncludeError(f"{where}:{line}: NUL byte (byte {nul}); a shader is text{_chain_text(chain)}")
+    try:
+        return data[start:].decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise IncludeError(f"{where}: not UTF-8 text (byte {start + exc.start}){_chain_text(chain)}") from None
 
 
 def _chain_text(chain: list[str]) -> str:

@@ -204,3 +204,27 @@ def test_an_error_on_the_last_line_of_a_1_2_million_line_include_names_that_file
     for sid in (0, 1, 7):
         assert map_log(f"{sid}:{physical}(25): error: `x' undeclared", out.files, out.segments) == [
             Diagnostic(str(big.resolve()), n, 25, "error", "`x' undeclared")]
+
+
+def test_a_byte_order_mark_at_the_start_of_the_root_or_an_include_is_ignored(tmp_path):
+    bom = "\ufeff"
+    lib = tmp_path / "lib.glsl"
+    lib.write_text(bom + "float a() { return 1.0; }\nfloat b() { return undefinedThing; }\n", encoding="utf-8")
+    frag = tmp_path / "main.frag"
+    frag.write_text(bom + '#version 330 core\n#include "lib.glsl"\nout vec4 o;\nvoid main() { o = vec4(b()); }\n',
+                    encoding="utf-8")
+    out = expand(frag)
+    assert bom not in out.text and out.text.startswith("#version 330 core\n")
+    with pytest.raises(ShaderError) as err:  # the compiler gets as far as the real error, at its line
+        compile_program(context(), GLSL_ROOT / "common/fullscreen.vert", frag)
+    first = err.value.diagnostics[0]
+    assert (first.path, first.line) == (str(lib.resolve()), 2), str(err.value)
+
+
+def test_a_nul_byte_in_an_include_is_refused_at_its_line(tmp_path):
+    (tmp_path / "lib.glsl").write_bytes(b"float a;\nfloat b\x00;\n")
+    root = write(tmp_path, "main.frag", '#include "lib.glsl"\n')
+    d = lambda n: display_path((tmp_path / n).resolve())
+    with pytest.raises(IncludeError) as err:
+        expand(root)
+    assert str(err.value) == f"{d('lib.glsl')}:2: NUL byte (byte 16); a shader is text (include chain: {d('main.frag')} -> {d('lib.glsl')})"
