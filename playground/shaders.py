@@ -38,10 +38,11 @@ GLSL_VERSION = "#version 330 core"
 
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*(//.*)?$')
 _VERSION = re.compile(r"^\s*#\s*version\b")
-# Driver log formats: Mesa "0:28(16): error: ...", NVIDIA "0(7) : error C0000: ...",
-# AMD/Intel "ERROR: 0:131: ...". (vispy's gloo/glir.py parses the same three.)
+# Driver log formats: Mesa "0:28(16): error: ...", and for its preprocessor (#error, an
+# unterminated #if, a bad macro call) "1:6(1): preprocessor error: Unterminated #if"; NVIDIA
+# "0(7) : error C0000: ...", AMD/Intel "ERROR: 0:131: ...". (vispy's gloo/glir.py parses the same three.)
 _LOG_FORMATS = (
-    re.compile(r"^(?P<src>\d+):(?P<line>\d+)\((?P<col>\d+)\):\s*(?P<sev>error|warning)\s*:?\s*(?P<msg>.*)$", re.I),
+    re.compile(r"^(?P<src>\d+):(?P<line>\d+)\((?P<col>\d+)\):\s*(?:preprocessor\s+)?(?P<sev>error|warning)\s*:?\s*(?P<msg>.*)$", re.I),
     re.compile(r"^(?P<src>\d+)\((?P<line>\d+)\)\s*:\s*(?P<sev>error|warning)\s*(?P<msg>.*)$", re.I),
     re.compile(r"^(?P<sev>ERROR|WARNING):\s*(?P<src>\d+):(?P<line>\d+):\s*(?P<msg>.*)$", re.I),
 )

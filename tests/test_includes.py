@@ -228,3 +228,25 @@ def test_a_nul_byte_in_an_include_is_refused_at_its_line(tmp_path):
     with pytest.raises(IncludeError) as err:
         expand(root)
     assert str(err.value) == f"{d('lib.glsl')}:2: NUL byte (byte 16); a shader is text (include chain: {d('main.frag')} -> {d('lib.glsl')})"
+
+
+@pytest.mark.parametrize("body, want", [
+    ("float a;\n#error boom\n", "2:1: error: #error boom"),
+    ("float a;\n#ifdef NEVER_DEFINED\nfloat b;\n", "2:1: error: Unterminated #if"),
+    ("float a;\nfloat b;\n#endif\n", "3:1: error: #endif without #if"),
+])
+def test_a_preprocessor_error_in_an_include_is_reported_at_its_file_and_line(tmp_path, body, want):
+    """Exact text, as Mesa's preprocessor reports it ("1:4(1): preprocessor error: #error boom")."""
+    lib = write(tmp_path, "lib.glsl", body)
+    frag = write(tmp_path, "main.frag", '#version 330 core\n#include "lib.glsl"\nout vec4 o;\nvoid main() { o = vec4(1.0); }\n')
+    with pytest.raises(ShaderError) as err:
+        compile_program(context(), GLSL_ROOT / "common/fullscreen.vert", frag)
+    if "llvmpipe" not in context().info["GL_RENDERER"]:
+        pytest.skip("the exact text is Mesa's")
+    assert str(err.value) == f"{display_path(lib.resolve())}:{want}"
+
+
+def test_mesa_preprocessor_log_lines_are_parsed():
+    log = "1:6(1): preprocessor error: Unterminated #if\n2:9(3): preprocessor warning: something odd"
+    assert map_log(log, FILES) == [Diagnostic("/lib/phase.glsl", 6, 1, "error", "Unterminated #if"),
+                                   Diagnostic("/lib/noise.glsl", 9, 3, "warning", "something odd")]
