@@ -5,16 +5,20 @@ The live window polls once per frame. A file is compared by its *stamp*
 last used, so a poll is one ``os.stat`` per watched file and no thread, no
 inotify and no platform code are needed.
 
-A changed file is handed on only once it has *settled*, which covers every
-way editors save:
+A changed file is handed on only once it has *settled*: the watcher has seen
+the same stamp and the same content (a hash of its bytes, taken only for a
+changed file) for a quiet period. The file's own mtime is never trusted to say
+that a write is over: a truncation may keep the old mtime, and a coarse or
+distant clock (a network file system) says nothing about the last write. This
+covers every way editors save:
 
-- written in place: the stamp changes; it is final once its mtime is at least
-  ``settle`` seconds old, or once the same stamp has been seen for ``settle``
-  seconds (for clocks that disagree, e.g. network file systems). A file still
-  being written keeps changing its stamp and is re-checked on the next poll,
-  never compiled half-written;
+- written in place: the stamp or the content changes; it is final once both
+  stay the same for ``settle`` seconds. A file still being written keeps
+  changing and is re-checked on the next poll, never compiled half-written.
+  An *empty* file, which is what a save caught between its truncation and its
+  write looks like, must stay empty for ``empty_grace`` seconds;
 - written to a temporary file, then renamed over the old one: the inode
-  changes in one atomic step, and the file is usually final at once;
+  changes in one atomic step, and the file is final after ``settle``;
 - deleted, then created: while it is missing nothing happens; a file missing
   for ``missing_grace`` seconds is final (deleted), and the error that follows
   is shown rather than swallowed.
@@ -25,6 +29,7 @@ same reason: a spurious reload mid-save.)
 
 from __future__ import annotations
 
+import hashlib
 import os
 import time
 from dataclasses import dataclass, field
@@ -43,38 +48,50 @@ def stamp(path: str | os.PathLike) -> Stamp:
     return (st.st_mtime_ns, st.st_size, st.st_ino)
 
 
+def _digest(path: str | os.PathLike) -> bytes | None:
+    """A hash of the file's bytes, or None when it cannot be read."""
+    try:
+        with open(path, "rb") as f:
+            return hashlib.blake2b(f.read(), digest_size=16).digest()
+    except OSError:
+        return None
+
+
 @dataclass
 class Settler:
     """Decides when a changed file is final (see the module docstring).
 
     Parameters
     ----------
-    settle : seconds a file's last write must lie in the past (or its stamp stay
-        the same) before it counts as saved.
+    settle : seconds the same stamp and content must be seen before a file counts as saved.
     missing_grace : seconds a file must stay missing before it counts as deleted.
-    clock, wall : monotonic and wall-clock time sources (injectable for tests).
+    empty_grace : seconds a file must stay empty before it counts as saved empty.
+    clock : monotonic time source (injectable for tests).
     """
 
     settle: float = 0.05
     missing_grace: float = 0.3
+    empty_grace: float = 0.3
     clock: Callable[[], float] = time.monotonic
-    wall: Callable[[], float] = time.time
-    _seen: dict = field(default_factory=dict)  # path -> (stamp, monotonic time first seen)
+    _seen: dict = field(default_factory=dict)  # path -> ((stamp, digest), monotonic time first seen)
 
     def settled(self, path: str, current: Stamp) -> bool:
         """Whether ``path`` with stamp ``current`` (from :func:`stamp`) is final."""
         now = self.clock()
+        mark = (current, None if current is None else _digest(path))
         seen = self._seen.get(path)
-        if seen is None or seen[0] != current:
-            self._seen[path] = (current, now)
+        if seen is None or seen[0] != mark:
+            self._seen[path] = (mark, now)
             first = now
         else:
             first = seen[1]
         if current is None:
-            return now - first >= self.missing_grace
-        if self.wall() - current[0] / 1e9 >= self.settle:
-            return True
-        return now - first >= self.settle
+            wait = self.missing_grace
+        elif current[1] == 0:
+            wait = self.empty_grace
+        else:
+            wait = self.settle
+        return now - first >= wait
 
     def forget(self, path: str) -> None:
         self._seen.pop(path, None)

@@ -37,7 +37,7 @@ class Clock:
 
 
 def settler(clock: Clock, **kw) -> Settler:
-    return Settler(clock=clock, wall=clock, **kw)
+    return Settler(clock=clock, **kw)
 
 
 def test_a_file_still_being_written_is_not_final():
@@ -95,6 +95,64 @@ def test_the_file_watcher_sees_every_save_pattern(tmp_path):
     assert watcher.poll() == {str(path): None}
     path.write_text("three\n")
     assert set(watcher.poll()) == {str(path)}
+
+
+def test_a_rewrite_that_keeps_the_stamp_restarts_the_quiet_period(tmp_path):
+    """Same mtime, size and inode (a coarse clock), other bytes: the content decides too."""
+    clock = Clock()
+    s = settler(clock, settle=0.05)
+    path = tmp_path / "a.glsl"
+    path.write_text("first\n")
+    before = stamp(path)
+    assert not s.settled(str(path), before)
+    clock.t += 0.03
+    path.write_text("other\n")
+    os.utime(path, ns=(before[0], before[0]))
+    assert stamp(path) == before
+    clock.t += 0.03
+    # 60 ms since the stamp was first seen, 0 since these bytes (a stamp-only watcher says True here)
+    assert not s.settled(str(path), stamp(path))
+    clock.t += 0.06
+    assert s.settled(str(path), stamp(path))
+
+
+def test_a_save_in_place_is_never_compiled_between_its_truncation_and_its_write(tmp_path, ctx, monkeypatch):
+    """An editor truncates, then writes 0.2 s later (frames of 16 ms between): the empty file is never compiled."""
+    from playground import shaders as shaders_module
+    from playground.shaders import ProgramCache
+
+    lib = tmp_path / "lib.glsl"
+    lib.write_text("vec4 colour() { return vec4(1.0); }\n")
+    frag = tmp_path / "main.frag"
+    frag.write_text('#version 330 core\n#include "lib.glsl"\nout vec4 o;\nvoid main() { o = colour(); }\n')
+    compiled = []
+    real = shaders_module.compile_program
+
+    def recording(*args, **kwargs):
+        compiled.append(lib.read_text())
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(shaders_module, "compile_program", recording)
+    clock = Clock()
+    cache = ProgramCache(ctx, settler=settler(clock))
+    cache.get(GLSL_ROOT / "common/fullscreen.vert", frag)
+    old = stamp(lib)
+
+    def frames(seconds: float) -> None:
+        for _ in range(round(seconds / 0.016)):
+            clock.t += 0.016
+            cache.poll()
+
+    with open(lib, "r+") as f:
+        f.truncate(0)
+    os.utime(lib, ns=(old[0], old[0]))  # the truncation kept the old mtime
+    frames(0.2)
+    lib.write_text("vec4 colour() { return vec4(0.5); }\n")
+    frames(0.2)
+    # Measured: with an mtime 50 ms old (or a 50 ms quiet period) taken as settled, the empty file
+    # was compiled after 4 frames (compiled == [old, "", new]) and its error shown.
+    assert compiled == ["vec4 colour() { return vec4(1.0); }\n", "vec4 colour() { return vec4(0.5); }\n"]
+    assert cache.errors == []
 
 
 def test_stamp_of_a_missing_file_is_none(tmp_path):
