@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import bisect
 import codecs
+import ctypes
 import math
 import os
 import re
@@ -298,6 +299,74 @@ def map_log(log: str, files: tuple[str, ...], segments: tuple[tuple[int, int, in
     return found
 
 
+class _LeakGuard:
+    """Deletes the GL objects a failing ``ctx.program()`` leaves behind.
+
+    moderngl (5.x) returns from its error path without deleting the program it
+    created nor the stages it had compiled, so every failed edit in the live
+    window used to cost a program and a shader. Programs and shaders share one
+    GL namespace, and a driver hands out new names either in increasing order
+    or as the lowest free ones (Mesa), so the objects ``ctx.program()`` creates
+    land on the first free names from the lowest free one. The guard notes
+    those names before the call; after a failure it deletes whatever lives on
+    them. The functions come from the loader moderngl itself uses (EGL,
+    GLX/GLFW or OSMesa); without one the guard does nothing.
+    """
+
+    #: free names noted: more than one program and its stages can take
+    SPARE = 8
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self._gl = _gl_functions(ctx)
+        self._names: list[int] = []
+        if self._gl is None:
+            return
+        gl = self._gl
+        name = gl.create_shader(0x8B31)  # GL_VERTEX_SHADER: the lowest free name
+        if not name:
+            return
+        gl.delete_shader(name)
+        for candidate in range(name, name + 4096):
+            if not (gl.is_program(candidate) or gl.is_shader(candidate)):
+                self._names.append(candidate)
+                if len(self._names) == self.SPARE:
+                    break
+
+    def clean(self) -> None:
+        gl = self._gl
+        for name in self._names:
+            if gl.is_program(name):
+                gl.delete_program(name)  # detaches its shaders
+        for name in self._names:
+            if gl.is_shader(name):
+                gl.delete_shader(name)
+
+
+@dataclass(frozen=True)
+class _GL:
+    create_shader: object
+    delete_shader: object
+    delete_program: object
+    is_shader: object
+    is_program: object
+
+
+def _gl_functions(ctx: moderngl.Context) -> _GL | None:
+    """The few GL functions :class:`_LeakGuard` needs, through moderngl's own loader."""
+    loader = getattr(getattr(ctx, "mglo", None), "_context", None)
+    load = getattr(loader, "load_opengl_function", None)
+    if load is None:
+        return None
+    uint, boolean = ctypes.c_uint, ctypes.c_ubyte
+    kinds = {"glCreateShader": ctypes.CFUNCTYPE(uint, uint), "glDeleteShader": ctypes.CFUNCTYPE(None, uint),
+             "glDeleteProgram": ctypes.CFUNCTYPE(None, uint), "glIsShader": ctypes.CFUNCTYPE(boolean, uint),
+             "glIsProgram": ctypes.CFUNCTYPE(boolean, uint)}
+    addresses = {name: load(name) for name in kinds}
+    if not all(addresses.values()):
+        return None
+    return _GL(*(kinds[name](addresses[name]) for name in kinds))
+
+
 def compile_program(
     ctx: moderngl.Context,
     vertex: Path | str,
@@ -322,9 +391,11 @@ def compile_program(
         expanded = expand(path, roots=roots, virtual=virtual, defines=defines)
         stages[stage] = expanded
         all_files += [f for f in expanded.files if f not in all_files]
+    leaks = _LeakGuard(ctx)
     try:
         program = ctx.program(**{k: v.text for k, v in stages.items()})
     except moderngl.Error as exc:
+        leaks.clean()
         log = str(exc)
         diags: list[Diagnostic] = []
         for stage, expanded in stages.items():

@@ -250,3 +250,33 @@ def test_mesa_preprocessor_log_lines_are_parsed():
     log = "1:6(1): preprocessor error: Unterminated #if\n2:9(3): preprocessor warning: something odd"
     assert map_log(log, FILES) == [Diagnostic("/lib/phase.glsl", 6, 1, "error", "Unterminated #if"),
                                    Diagnostic("/lib/noise.glsl", 9, 3, "warning", "something odd")]
+
+
+def _live_gl_objects(ctx, names: int = 4096) -> tuple[int, int]:
+    """(programs, shaders) among GL names 1..names, by glIsProgram / glIsShader."""
+    import ctypes
+
+    load = ctx.mglo._context.load_opengl_function
+    is_program = ctypes.CFUNCTYPE(ctypes.c_ubyte, ctypes.c_uint)(load("glIsProgram"))
+    is_shader = ctypes.CFUNCTYPE(ctypes.c_ubyte, ctypes.c_uint)(load("glIsShader"))
+    return sum(bool(is_program(n)) for n in range(1, names + 1)), sum(bool(is_shader(n)) for n in range(1, names + 1))
+
+
+def test_failed_compiles_leave_no_gl_program_or_shader_behind(tmp_path, ctx):
+    """moderngl's failing ctx.program() leaks its program and the stages it had compiled."""
+    vert = GLSL_ROOT / "common/fullscreen.vert"
+    broken_fragment = write(tmp_path, "broken.frag", "#version 330 core\nout vec4 o;\nvoid main() { o = nope; }\n")
+    bad_link = write(tmp_path, "link.frag", "#version 330 core\nout vec4 o;\nfloat missing();\nvoid main() { o = vec4(missing()); }\n")
+    broken_vertex = write(tmp_path, "broken.vert", "#version 330 core\nvoid main() { gl_Position = nope; }\n")
+    good = write(tmp_path, "good.frag", "#version 330 core\nout vec4 o;\nvoid main() { o = vec4(1.0); }\n")
+    before = _live_gl_objects(ctx)
+    for _ in range(10):
+        for v, f in ((vert, broken_fragment), (vert, bad_link), (broken_vertex, good)):
+            with pytest.raises(ShaderError):
+                compile_program(ctx, v, f)
+    # Measured without the clean-up: (+20, +10) after these 30 failures (a program for each failure,
+    # and the compiled vertex shader of each failed fragment).
+    assert _live_gl_objects(ctx) == before
+    program, _ = compile_program(ctx, vert, good)  # names still hand out and work
+    assert _live_gl_objects(ctx)[0] == before[0] + 1
+    program.release()
