@@ -34,6 +34,8 @@ from .files import atomic_write
 from .shaders import display_path
 
 DEFAULT_PRESET = "cumulus"
+#: the largest preset file read (a preset is a few hundred bytes)
+MAX_BYTES = 2**20
 
 
 @dataclass
@@ -78,6 +80,9 @@ def read(ref: str | Path, *, strict: bool = True) -> Preset:
     path = resolve(ref)
     where = display_path(path)
     try:
+        size = path.stat().st_size
+        if size > MAX_BYTES:  # before reading: parsing a huge file takes seconds, and its values fill messages
+            raise PlaygroundError(f"{where}: preset is {size} bytes; the limit is {MAX_BYTES // 2**20} MiB")
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise PlaygroundError(f"{where}: not valid TOML: {exc}") from None
@@ -87,7 +92,7 @@ def read(ref: str | Path, *, strict: bool = True) -> Preset:
         raise PlaygroundError(f"{where}: cannot read ({exc.strerror})") from None
     extra = sorted(set(data) - {"description", "params"})
     if extra:
-        raise PlaygroundError(f"{where}: unknown top-level key {extra[0]!r}; a preset has 'description' and a [params] table")
+        raise PlaygroundError(f"{where}: unknown top-level key {schema.clip(extra[0])!r}; a preset has 'description' and a [params] table")
     params = data.get("params", {})
     if not isinstance(params, dict):
         raise PlaygroundError(f"{where}: 'params' must be a table ([params])")

@@ -95,7 +95,7 @@ class Param:
         if self.type == "choice":
             if isinstance(value, str) and value in self.choices:
                 return value
-            close = difflib.get_close_matches(str(value), self.choices, n=1)
+            close = difflib.get_close_matches(_show(value), self.choices, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
             raise PlaygroundError(f"{key}: not one of {', '.join(self.choices)}{hint}")
         if self.type == "bool":
@@ -138,10 +138,23 @@ def _fmt(x: float) -> str:
     return f"{x:g}"
 
 
+#: characters of a value or name that a message quotes before an ellipsis
+QUOTE_LIMIT = 40
+
+
+def clip(text: str, limit: int = QUOTE_LIMIT) -> str:
+    """``text`` cut to ``limit`` characters and an ellipsis: a message quotes a value, never all of it."""
+    return text if len(text) <= limit else text[:limit] + "..."
+
+
 def _show(value: Any) -> str:
+    """A value as a message quotes it, bounded (a preset may hold a huge one)."""
     if isinstance(value, (list, tuple)):
-        return ",".join(_show(v) for v in value)
-    return str(value).lower() if isinstance(value, bool) else str(value)
+        # No more items than the limit could show, so that a huge list costs nothing.
+        return clip(",".join(_show(v) for v in value[:QUOTE_LIMIT]) + ("," if len(value) > QUOTE_LIMIT else ""))
+    if isinstance(value, str):
+        return clip(value)
+    return clip(str(value).lower() if isinstance(value, bool) else str(value))
 
 
 _PHASES = ("hg", "two-lobe-hg", "draine", "jendersie-deon")
@@ -268,9 +281,9 @@ def lookup(name: str, where: str) -> Param:
     try:
         return BY_NAME[name]
     except KeyError:
-        close = difflib.get_close_matches(name, BY_NAME, n=1)
+        close = difflib.get_close_matches(clip(name), BY_NAME, n=1)
         hint = f" (did you mean {close[0]!r}?)" if close else ""
-        raise PlaygroundError(f"{where}: unknown parameter {name!r}{hint}; 'playground params' lists them") from None
+        raise PlaygroundError(f"{where}: unknown parameter {clip(name)!r}{hint}; 'playground params' lists them") from None
 
 
 def defaults() -> dict[str, Any]:
@@ -304,7 +317,7 @@ def parse_assignments(items: Iterable[str], where: str = "--set") -> dict[str, A
     for item in items:
         name, sep, value = item.partition("=")
         if not sep or not name.strip():
-            raise PlaygroundError(f"{where}: {item!r} is not name=value")
+            raise PlaygroundError(f"{where}: {clip(item)!r} is not name=value")
         out[name.strip()] = value.strip()
     return out
 
