@@ -90,6 +90,9 @@ def read(ref: str | Path, *, strict: bool = True) -> Preset:
         raise PlaygroundError(f"{where}: not UTF-8 text (byte {exc.start})") from None
     except OSError as exc:
         raise PlaygroundError(f"{where}: cannot read ({exc.strerror})") from None
+    if not data:
+        # An empty file would silently reset every value to its default.
+        raise PlaygroundError(f"{where}: empty preset (a preset has a description and a [params] table)")
     extra = sorted(set(data) - {"description", "params"})
     if extra:
         raise PlaygroundError(f"{where}: unknown top-level key {schema.clip(extra[0])!r}; a preset has 'description' and a [params] table")
