@@ -15,7 +15,10 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
+import time
+import traceback
 from pathlib import Path
 
 from . import GLSL_ROOT, presets, schema
@@ -34,11 +37,21 @@ def _size(text: str) -> tuple[int, int]:
     return w, h
 
 
-def _time(text: str) -> float:
+#: the range of --time and of --timeout, in seconds
+TIME_RANGE = (0.0, 1e6)
+TIMEOUT_RANGE = (0.1, 1e6)
+
+
+def _seconds(flag: str, text: str, bounds: tuple[float, float]) -> float:
+    """A float flag's value in seconds; NaN, infinities and values outside ``bounds`` are refused."""
     try:
-        return float(text)
+        value = float(text)
     except ValueError:
-        raise PlaygroundError(f"--time {text}: expected a number of seconds") from None
+        raise PlaygroundError(f"{flag} {schema.clip(text)}: expected a number of seconds") from None
+    lo, hi = bounds
+    if not lo <= value <= hi:  # false for NaN too
+        raise PlaygroundError(f"{flag} {schema.clip(text)}: expected {lo:g} to {hi:g} seconds")
+    return value
 
 
 def values_from_args(args: argparse.Namespace) -> dict:
@@ -67,7 +80,10 @@ def build_parser() -> argparse.ArgumentParser:
     render = sub.add_parser("render", help="render one frame headless to a PNG")
     _add_scene_options(render)
     render.add_argument("--size", default="x".join(map(str, DEFAULT_SIZE)), help="output size WxH (default 640x360)")
-    render.add_argument("--time", default="0", help="seconds of wind animation (default 0)")
+    render.add_argument("--time", default="0", help="seconds of wind animation, 0 to 1e6 seconds (default 0)")
+    render.add_argument("--timeout", metavar="SECONDS",
+                        help="stop with exit code 2 if the render takes longer than this, 0.1 to 1e6 seconds "
+                             "(default: no limit)")
     render.add_argument("--view", help=f"the final image or one term alone: {', '.join(schema.VIEWS)}")
     render.add_argument("--out", default="out/render.png", help="output PNG (default out/render.png; folders are created)")
 
@@ -93,7 +109,7 @@ def cmd_render(args) -> int:
     from .pipeline import Renderer, save_png
 
     values = values_from_args(args)
-    size, time = _size(args.size), _time(args.time)
+    size, time = _size(args.size), _seconds("--time", args.time, TIME_RANGE)
     out = Path(args.out)
     if out.suffix.lower() != ".png":
         raise PlaygroundError(f"--out {out}: the output must be a .png file")
@@ -153,6 +169,12 @@ def cmd_bench(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    if getattr(args, "timeout", None) is not None:
+        return _watched(parser, args)
+    return _dispatch(parser, args)
+
+
+def _dispatch(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
     try:
         if args.command is None:
             if has_display():
@@ -162,7 +184,50 @@ def main(argv: list[str] | None = None) -> int:
             return cmd_render(args)
         return globals()[f"cmd_{args.command}"](args)
     except PlaygroundError as exc:
-        print(f"playground: {exc}", file=sys.stderr)
-        return exc.exit_code
+        return _refuse(exc)
     except BrokenPipeError:
         return 0
+
+
+def _refuse(exc: PlaygroundError) -> int:
+    print(f"playground: {exc}", file=sys.stderr)
+    return exc.exit_code
+
+
+def _watched(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
+    """``render --timeout SECONDS``: the render runs in a forked child that this process
+    kills, with one line and exit code 2, once SECONDS have passed.
+
+    A watchdog thread cannot do it: moderngl holds the GIL inside a GL call, so a
+    ``threading.Timer`` fired only when a 7.6 s ``glReadPixels`` had returned. The
+    fork happens before any GL context exists, and the child never returns into the caller.
+    """
+    try:
+        seconds = _seconds("--timeout", args.timeout, TIMEOUT_RANGE)
+        if not hasattr(os, "fork"):
+            raise PlaygroundError(f"--timeout {args.timeout}: needs os.fork, which this platform lacks")
+    except PlaygroundError as exc:
+        return _refuse(exc)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    pid = os.fork()
+    if pid == 0:
+        code = 1
+        try:
+            code = _dispatch(parser, args)
+        except BaseException:
+            traceback.print_exc()
+        finally:
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(code)
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            return os.waitstatus_to_exitcode(status)
+        time.sleep(0.01)
+    os.kill(pid, signal.SIGKILL)
+    os.waitpid(pid, 0)
+    return _refuse(PlaygroundError(f"--timeout {args.timeout}: the render took longer than {args.timeout} s "
+                                   "(a shader with a very long loop?)"))

@@ -89,3 +89,66 @@ def test_an_empty_preset_is_refused(capsys, tmp_path, text):
     out = tmp_path / "x.png"
     assert refused_line(capsys, "render", "--preset", str(path), "--out", str(out)) == f"playground: {want}"
     assert not out.exists()
+
+
+# -- float flags and the render's watchdog ---------------------------------------------------------
+
+@pytest.mark.parametrize("flag, value, message", [
+    ("--time", "nan", "--time nan: expected 0 to 1e+06 seconds"),
+    ("--time", "inf", "--time inf: expected 0 to 1e+06 seconds"),
+    ("--time", "-inf", "--time -inf: expected 0 to 1e+06 seconds"),
+    ("--time", "1e30", "--time 1e30: expected 0 to 1e+06 seconds"),
+    ("--time", "-0.5", "--time -0.5: expected 0 to 1e+06 seconds"),
+    ("--timeout", "nan", "--timeout nan: expected 0.1 to 1e+06 seconds"),
+    ("--timeout", "0", "--timeout 0: expected 0.1 to 1e+06 seconds"),
+    ("--timeout", "soon", "--timeout soon: expected a number of seconds"),
+])
+def test_float_flags_refuse_non_finite_and_out_of_range_values(capsys, tmp_path, flag, value, message):
+    out = tmp_path / "x.png"
+    assert refused_line(capsys, "render", f"{flag}={value}", "--out", str(out)) == f"playground: {message}"
+    assert not out.exists()
+
+
+def test_the_help_states_the_ranges(capsys):
+    with pytest.raises(SystemExit):
+        main(["render", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "0 to 1e6 seconds" in text and "default: no limit" in text
+
+
+def test_a_render_past_its_timeout_is_stopped_with_one_line(tmp_path):
+    """A shader with a very long loop: the watchdog ends the process even while a GL call blocks."""
+    import shutil
+
+    from playground import GLSL_ROOT, ROOT
+
+    glsl = tmp_path / "glsl"
+    shutil.copytree(GLSL_ROOT, glsl)
+    sun = glsl / "lighting/sun.glsl"
+    text = sun.read_text()
+    slow = text.replace("    return u_sunColor * u_sunIntensity;",
+                        "    float x = u_sunIntensity;\n"
+                        "    for (int i = 0; i < 10000000; i++) x = fract(sin(x + float(i)) * 43758.5);\n"
+                        "    return u_sunColor * (u_sunIntensity + 1e-9 * x);")
+    assert slow != text
+    sun.write_text(slow)
+    env = {**os.environ, "CLOUD_PLAYGROUND_GLSL": str(glsl), "PYTHONPATH": str(ROOT)}  # this checkout's package
+    started = time.perf_counter()
+    # 64x64: measured 5.9 s to render with this loop (0.5 s without).
+    result = subprocess.run([sys.executable, "-m", "playground", "render", "--size", "64x64", "--timeout", "2",
+                             "--out", str(tmp_path / "x.png")], capture_output=True, text=True, env=env,
+                            cwd=tmp_path, timeout=120)
+    elapsed = time.perf_counter() - started
+    assert result.returncode == 2, result
+    assert result.stderr == ("playground: --timeout 2: the render took longer than 2 s "
+                             "(a shader with a very long loop?)\n")
+    # Measured: 2.2 s (start-up, 2 s, the kill); before --timeout existed, argparse refused it with usage.
+    assert elapsed < 2 + 3, elapsed
+    assert not (tmp_path / "x.png").exists()
+    # The same watched path hands on a render that finishes in time: its output and exit code.
+    sun.write_text(text)
+    done = subprocess.run([sys.executable, "-m", "playground", "render", "--size", "16x16", "--timeout", "60",
+                           "--out", str(tmp_path / "x.png")], capture_output=True, text=True, env=env,
+                          cwd=tmp_path, timeout=120)
+    assert done.returncode == 0 and done.stdout.startswith("wrote "), done
+    assert (tmp_path / "x.png").exists()
