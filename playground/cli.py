@@ -23,6 +23,7 @@ from pathlib import Path
 
 from . import GLSL_ROOT, presets, schema
 from .errors import PlaygroundError
+from .files import remove_stale_temporaries
 
 DEFAULT_SIZE = (640, 360)
 
@@ -169,6 +170,7 @@ def cmd_bench(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    remove_stale_temporaries(presets.PRESETS_ROOT)  # left by a save that was killed before its rename
     if getattr(args, "timeout", None) is not None:
         return _watched(parser, args)
     return _dispatch(parser, args)

@@ -1,15 +1,30 @@
 """Atomic file writes: a temporary file beside the target, then a rename over it.
 
-A crash or a full disk half-way leaves the old file as it was.
+A crash or a full disk half-way leaves the old file as it was. A process killed
+before its rename leaves its temporary (``.NAME.XXXXXXXX.tmp``) behind;
+:func:`remove_stale_temporaries` removes those once they are old enough that no
+save can still be writing them.
 """
 
 from __future__ import annotations
 
 import os
+import re
+import stat
 import tempfile
+import time
 from pathlib import Path
 
 from .errors import PlaygroundError
+
+
+#: the temporary of a write to NAME: mkstemp's ".NAME." + 8 characters of [a-z0-9_] + ".tmp"
+_TEMP_SUFFIX = ".tmp"
+_TEMPORARY = re.compile(r"^\..+\.[a-z0-9_]{8}" + re.escape(_TEMP_SUFFIX) + "$")
+
+
+def _temp_prefix(path: Path) -> str:
+    return f".{path.name}."
 
 
 def _umask() -> int:
@@ -27,7 +42,7 @@ def atomic_write(path: str | Path, data: bytes, *, what: str | None = None) -> P
     label = what or str(path)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=_temp_prefix(path), suffix=_TEMP_SUFFIX)
     except OSError as exc:
         raise PlaygroundError(f"{label}: cannot write there ({exc.strerror})") from None
     try:
@@ -42,3 +57,31 @@ def atomic_write(path: str | Path, data: bytes, *, what: str | None = None) -> P
         Path(tmp).unlink(missing_ok=True)
         raise PlaygroundError(f"{label}: cannot write there ({exc.strerror})") from None
     return path
+
+
+def remove_stale_temporaries(folder: str | Path, max_age_s: float = 60.0) -> list[Path]:
+    """Remove the temporaries :func:`atomic_write` left in ``folder`` (a save killed before its
+    rename) that are older than ``max_age_s``; return the paths removed.
+
+    Only regular files named as atomic_write names its own are touched, and only old ones, so
+    a save still in progress in another process keeps its file. Errors are ignored: a folder
+    that cannot be listed or a file that cannot be removed only stays as it was.
+    """
+    now = time.time()
+    removed = []
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return removed
+    for entry in sorted(entries, key=lambda e: e.name):
+        if not _TEMPORARY.match(entry.name):
+            continue
+        try:
+            info = entry.stat(follow_symlinks=False)
+            if not stat.S_ISREG(info.st_mode) or now - info.st_mtime < max_age_s:
+                continue
+            os.unlink(entry.path)
+        except OSError:
+            continue
+        removed.append(Path(entry.path))
+    return removed

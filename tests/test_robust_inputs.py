@@ -152,3 +152,53 @@ def test_a_render_past_its_timeout_is_stopped_with_one_line(tmp_path):
                           cwd=tmp_path, timeout=120)
     assert done.returncode == 0 and done.stdout.startswith("wrote "), done
     assert (tmp_path / "x.png").exists()
+
+
+# -- a save killed before its rename ------------------------------------------------------------------
+
+def test_a_save_killed_before_its_rename_leaves_a_temporary_that_is_cleaned_up(tmp_path, monkeypatch, capsys):
+    from playground import ROOT, files
+
+    folder = tmp_path / "presets"
+    folder.mkdir()
+    preset = folder / "mine.toml"
+    original = b'description = "mine"\n[params]\ncoverage = 0.3\n'
+    preset.write_bytes(original)
+    child = subprocess.Popen([sys.executable, "-c", (
+        "import os, sys, time\n"
+        f"sys.path.insert(0, {str(ROOT)!r})\n"
+        "from playground import files\n"
+        "def stall(src, dst):\n"
+        "    print('written', flush=True)\n"
+        "    time.sleep(60)\n"
+        "os.replace = stall  # the save is killed between writing its temporary and the rename\n"
+        f"files.atomic_write({str(preset)!r}, b'x' * 20_000_000)\n")], stdout=subprocess.PIPE, text=True)
+    try:
+        assert child.stdout.readline() == "written\n"
+    finally:
+        child.kill()
+        child.wait(timeout=30)
+    temporaries = [p for p in folder.iterdir() if p.name != "mine.toml"]
+    assert len(temporaries) == 1 and temporaries[0].name.startswith(".mine.toml.") and temporaries[0].suffix == ".tmp"
+    assert temporaries[0].stat().st_size == 20_000_000
+    others = [folder / ".mine.toml.swp", folder / "notes.tmp", folder / ".mine.toml.tmp"]  # not atomic_write's
+    for p in others:
+        p.write_text("keep")
+        os.utime(p, (0, 0))
+
+    assert files.remove_stale_temporaries(folder, max_age_s=0.0) == [temporaries[0]]
+    assert not temporaries[0].exists() and all(p.exists() for p in others)
+    assert preset.read_bytes() == original
+
+    # The next CLI start removes a temporary over a minute old from presets/, and only that.
+    stale = folder / ".mine.toml.zz99_x0q.tmp"
+    stale.write_text("stale")
+    fresh = folder / ".mine.toml.abcd1234.tmp"  # another process's save in progress: young, so kept
+    fresh.write_text("in progress")
+    os.utime(stale, (time.time() - 120, time.time() - 120))
+    monkeypatch.setattr(presets, "PRESETS_ROOT", folder)
+    assert main(["presets"]) == 0
+    assert "mine" in capsys.readouterr().out
+    # Planted: a clean-up that ignores the age removed the fresh one too (fresh.exists() False).
+    assert not stale.exists() and fresh.exists() and all(p.exists() for p in others)
+    assert preset.read_bytes() == original
