@@ -3,12 +3,14 @@
 ``#include "path.glsl"`` is resolved relative to the including file, then each
 shader root in order; each file is included once; a cycle, a missing file or a
 path that leaves the shader roots is an error naming the include chain. The
-expanded source carries ``#line <n> <id>`` on entering and leaving each file,
-with integer source ids (Mesa rejects names), and :func:`map_log` turns the
-Mesa, NVIDIA and AMD/Intel error formats back into ``file:line`` messages.
-Mesa reports some errors with source string 0 whatever the ``#line``, so the
-id is also carried in the line number itself (``id * LINE_STRIDE + line``),
-which every driver reports faithfully.
+expanded source is mapped back by a table from each of its own (physical) lines
+to the file and line it came from, and :func:`map_log` turns the Mesa, NVIDIA and
+AMD/Intel error formats back into ``file:line`` messages through it. Every
+driver reports the physical line faithfully, while Mesa reports some errors with
+source string 0 whatever ``#line`` says, so the reported source id is never
+needed; a ``#line <physical line> <source id>`` directive still marks where
+each file's text starts, for a reader of the expanded source. No line count can
+overflow the table (a source id carried in the line number once did).
 
 :class:`ProgramCache` compiles one program per (shader files, define set) and,
 for hot reload, keeps the last good program when an edit breaks it.
@@ -16,6 +18,10 @@ for hot reload, keeps the last good program when an edit breaks it.
 
 from __future__ import annotations
 
+import bisect
+import codecs
+import ctypes
+import math
 import os
 import re
 import time
@@ -33,21 +39,14 @@ GLSL_VERSION = "#version 330 core"
 
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*(//.*)?$')
 _VERSION = re.compile(r"^\s*#\s*version\b")
-# Driver log formats: Mesa "0:28(16): error: ...", NVIDIA "0(7) : error C0000: ...",
-# AMD/Intel "ERROR: 0:131: ...". (vispy's gloo/glir.py parses the same three.)
+# Driver log formats: Mesa "0:28(16): error: ...", and for its preprocessor (#error, an
+# unterminated #if, a bad macro call) "1:6(1): preprocessor error: Unterminated #if"; NVIDIA
+# "0(7) : error C0000: ...", AMD/Intel "ERROR: 0:131: ...". (vispy's gloo/glir.py parses the same three.)
 _LOG_FORMATS = (
-    re.compile(r"^(?P<src>\d+):(?P<line>\d+)\((?P<col>\d+)\):\s*(?P<sev>error|warning)\s*:?\s*(?P<msg>.*)$", re.I),
+    re.compile(r"^(?P<src>\d+):(?P<line>\d+)\((?P<col>\d+)\):\s*(?:preprocessor\s+)?(?P<sev>error|warning)\s*:?\s*(?P<msg>.*)$", re.I),
     re.compile(r"^(?P<src>\d+)\((?P<line>\d+)\)\s*:\s*(?P<sev>error|warning)\s*(?P<msg>.*)$", re.I),
     re.compile(r"^(?P<sev>ERROR|WARNING):\s*(?P<src>\d+):(?P<line>\d+):\s*(?P<msg>.*)$", re.I),
 )
-
-
-#: Line numbers of source id k start at k * LINE_STRIDE (see the module docstring).
-LINE_STRIDE = 1_000_000
-
-
-def _line_directive(line: int, sid: int) -> str:
-    return f"#line {sid * LINE_STRIDE + line} {sid}"
 
 
 def display_path(path: Path | str) -> str:
@@ -90,19 +89,55 @@ class IncludeError(ShaderError):
 
 @dataclass(frozen=True)
 class Expanded:
-    """An expanded shader: the text the driver sees and the source-id table."""
+    """An expanded shader: the text the driver sees and the table that maps it back."""
 
     text: str
     files: tuple[str, ...]  # source id -> file path (or "<name>" for a virtual file)
+    #: (first physical line, source id, its line in that file) of each run of consecutive lines
+    segments: tuple[tuple[int, int, int], ...] = ()
+
+    def locate(self, physical: int) -> tuple[str, int]:
+        """The file and line that line ``physical`` (from 1) of :attr:`text` came from."""
+        return _locate(self.files, self.segments, physical)
+
+
+def _locate(files: tuple[str, ...], segments: tuple[tuple[int, int, int], ...], physical: int) -> tuple[str, int]:
+    at = bisect.bisect_right(segments, (physical, math.inf)) - 1
+    if at < 0:
+        return files[0], physical
+    first, sid, line = segments[at]
+    return files[sid], line + physical - first
+
+
+@dataclass
+class _Frame:
+    """A file being expanded: its lines and the next one to read."""
+
+    key: str
+    sid: int
+    lines: list[str]
+    here: Path | None  # folder its includes are looked up in first (None for a virtual file)
+    next: int = 0
 
 
 def _read(path: Path, chain: list[str]) -> str:
+    """A shader file's text: a leading UTF-8 byte order mark is dropped (editors on Windows
+    write one, and the compiler would take it for a stray token), a NUL byte is refused at its
+    line (the driver would cut the source there and report a missing main() instead)."""
+    where = display_path(path)
     try:
-        return path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as exc:
-        raise IncludeError(f"{display_path(path)}: not UTF-8 text (byte {exc.start}){_chain_text(chain)}") from None
+        data = path.read_bytes()
     except OSError as exc:
-        raise IncludeError(f"{display_path(path)}: cannot read ({exc.strerror}){_chain_text(chain)}") from None
+        raise IncludeError(f"{where}: cannot read ({exc.strerror}){_chain_text(chain)}") from None
+    start = len(codecs.BOM_UTF8) if data.startswith(codecs.BOM_UTF8) else 0
+    nul = data.find(b"\0", start)
+    if nul >= 0:
+        line = data.count(b"\n", 0, nul) + 1
+        raise IncludeError(f"{where}:{line}: NUL byte (byte {nul}); a shader is text{_chain_text(chain)}")
+    try:
+        return data[start:].decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise IncludeError(f"{where}: not UTF-8 text (byte {start + exc.start}){_chain_text(chain)}") from None
 
 
 def _chain_text(chain: list[str]) -> str:
@@ -120,7 +155,7 @@ def expand(
     virtual: Mapping[str, str] | None = None,
     defines: Mapping[str, object] | None = None,
 ) -> Expanded:
-    """Expand the includes of a shader file into one source with ``#line`` directives.
+    """Expand the includes of a shader file into one source and the table mapping it back.
 
     Parameters
     ----------
@@ -130,60 +165,99 @@ def expand(
         root is always last. An include may not resolve outside these roots.
     virtual : generated files by include name (``"params.glsl"``), used when no
         real file of that name is found.
-    defines : ``#define NAME value`` lines inserted after ``#version``.
+    defines : ``#define NAME value`` lines inserted after ``#version`` (mapped
+        to the file ``<defines>``).
     """
-    root_path = Path(path).resolve()
-    search = [Path(r).resolve() for r in roots] + [GLSL_ROOT.resolve()]
-    allowed = search + [root_path.parent]
-    virtual = dict(virtual or {})
-    files: list[str] = []
-    out: list[str] = []
-    done: set[str] = set()
+    return _Expander(Path(path).resolve(), roots, dict(virtual or {}), dict(defines or {})).run()
 
-    def source_id(key: str) -> int:
-        files.append(key)
-        return len(files) - 1
 
-    def emit(key: str, text: str, chain: list[str], here: Path | None) -> None:
-        sid = source_id(key)
-        out.append(_line_directive(1, sid))
-        for number, line in enumerate(text.splitlines(), start=1):
-            m = _INCLUDE.match(line)
-            if not m:
-                if _VERSION.match(line) and chain[:-1]:
-                    raise IncludeError(f"{display_path(key)}:{number}: #version is only allowed in the root shader{_chain_text(chain)}")
-                out.append(line)
-                continue
-            name = m.group(1)
-            target = _resolve(name, here, search, virtual)
-            where = f"{display_path(key)}:{number}"
-            if target is None:
-                raise IncludeError(f'{where}: cannot find include "{name}"{_chain_text(chain)}')
-            if isinstance(target, Path) and not _inside(target, allowed):
-                raise IncludeError(f'{where}: include "{name}" leaves the shader roots{_chain_text(chain)}')
-            tkey = str(target) if isinstance(target, Path) else f"<{name}>"
-            if tkey in chain:
-                raise IncludeError(f'{where}: include cycle{_chain_text(chain + [tkey])}')
-            if tkey not in done:
-                done.add(tkey)
-                body = _read(target, chain + [tkey]) if isinstance(target, Path) else virtual[name]
-                emit(tkey, body, chain + [tkey], target.parent if isinstance(target, Path) else None)
-            out.append(_line_directive(number + 1, sid))
+class _Expander:
+    """One expansion: an explicit stack of the files being read (the include chain), so
+    that no depth of includes is limited by Python's recursion limit."""
 
-    key = str(root_path)
-    done.add(key)
-    text = _read(root_path, [key])
-    lines = text.splitlines()
-    first = next((i for i, line in enumerate(lines) if line.strip()), None)
-    header = [GLSL_VERSION]
-    if first is not None and _VERSION.match(lines[first]):
-        header = [lines[first].strip()]
-        # Keep line numbers: the version line becomes blank in the body.
-        lines[first] = ""
-    for name, value in (defines or {}).items():
-        header.append(f"#define {name} {_define_value(value)}")
-    emit(key, "\n".join(lines), [key], root_path.parent)
-    return Expanded("\n".join(header + out) + "\n", tuple(files))
+    def __init__(self, root: Path, roots: Iterable[Path | str], virtual: dict, defines: dict) -> None:
+        self.root = root
+        self.search = [Path(r).resolve() for r in roots] + [GLSL_ROOT.resolve()]
+        self.allowed = self.search + [root.parent]
+        self.virtual, self.defines = virtual, defines
+        self.files: list[str] = []
+        self.out: list[str] = []
+        self.segments: list[tuple[int, int, int]] = []
+        self.done: set[str] = set()
+        self.stack: list[_Frame] = []
+        self.chain: list[str] = []  # the keys of the stack, for messages and cycles
+
+    def run(self) -> Expanded:
+        key = str(self.root)
+        self.done.add(key)
+        lines = _read(self.root, [key]).splitlines()
+        first = next((i for i, line in enumerate(lines) if line.strip()), None)
+        version, version_line = GLSL_VERSION, None
+        if first is not None and _VERSION.match(lines[first]):
+            version, version_line = lines[first].strip(), first + 1
+            lines[first] = ""  # keeps the body's line numbers
+        self._enter(key, lines, self.root.parent)
+        self.out.append(version)
+        if version_line is not None:
+            self.segments.append((1, 0, version_line))
+        if self.defines:
+            self.files.append("<defines>")
+            self.segments.append((2, len(self.files) - 1, 1))
+            self.out += [f"#define {name} {_define_value(value)}" for name, value in self.defines.items()]
+        while self.stack:
+            frame = self.stack[-1]
+            if frame.next < len(frame.lines):
+                self._step(frame)
+            else:
+                self.stack.pop()
+                self.chain.pop()
+        return Expanded("\n".join(self.out) + "\n", tuple(self.files), tuple(self.segments))
+
+    def _enter(self, key: str, lines: list[str], here: Path | None) -> None:
+        self.files.append(key)
+        self.stack.append(_Frame(key, len(self.files) - 1, lines, here))
+        self.chain.append(key)
+
+    def _emit(self, sid: int, number: int, line: str) -> None:
+        """Append line ``number`` of source ``sid``; a line that does not follow on from the
+        one before (in a new file, or after an include) starts a new segment of the table."""
+        physical = len(self.out) + 1
+        if self.segments:
+            first, last_sid, last_line = self.segments[-1]
+            if last_sid == sid and last_line + physical - first == number:
+                self.out.append(line)
+                return
+        self.out.append(f"#line {physical + 1} {sid}")
+        self.segments.append((physical + 1, sid, number))
+        self.out.append(line)
+
+    def _step(self, frame: _Frame) -> None:
+        """Emit the frame's next line, or enter the file it includes."""
+        number, line = frame.next + 1, frame.lines[frame.next]
+        frame.next += 1
+        m = _INCLUDE.match(line)
+        if not m:
+            if _VERSION.match(line) and len(self.chain) > 1:
+                raise IncludeError(f"{display_path(frame.key)}:{number}: #version is only allowed in the root shader{_chain_text(self.chain)}")
+            self._emit(frame.sid, number, line)
+            return
+        name = m.group(1)
+        target = _resolve(name, frame.here, self.search, self.virtual)
+        where = f"{display_path(frame.key)}:{number}"
+        if target is None:
+            raise IncludeError(f'{where}: cannot find include "{name}"{_chain_text(self.chain)}')
+        if isinstance(target, Path) and not _inside(target, self.allowed):
+            raise IncludeError(f'{where}: include "{name}" leaves the shader roots{_chain_text(self.chain)}')
+        tkey = str(target) if isinstance(target, Path) else f"<{name}>"
+        if tkey in self.chain:
+            raise IncludeError(f'{where}: include cycle{_chain_text(self.chain + [tkey])}')
+        if tkey in self.done:
+            return
+        self.done.add(tkey)
+        if isinstance(target, Path):
+            self._enter(tkey, _read(target, self.chain + [tkey]).splitlines(), target.parent)
+        else:
+            self._enter(tkey, self.virtual[name].splitlines(), None)
 
 
 def _define_value(value: object) -> str:
@@ -200,22 +274,97 @@ def _resolve(name: str, here: Path | None, search: list[Path], virtual: Mapping[
     return name if name in virtual else None
 
 
-def map_log(log: str, files: tuple[str, ...]) -> list[Diagnostic]:
-    """Parse a driver's compile log into diagnostics at the right file and line."""
+def map_log(log: str, files: tuple[str, ...], segments: tuple[tuple[int, int, int], ...] = ()) -> list[Diagnostic]:
+    """Parse a driver's compile log into diagnostics at the right file and line.
+
+    With ``segments`` (from :class:`Expanded`) the reported line is a line of the
+    expanded source, mapped back through the table whatever source id the
+    driver reports; without, the source id indexes ``files`` and the line is taken as it is.
+    """
     found = []
     for raw in log.splitlines():
         line = raw.strip()
         for pattern in _LOG_FORMATS:
             m = pattern.match(line)
             if m:
-                number = int(m.group("line"))
-                sid = number // LINE_STRIDE if number >= LINE_STRIDE else int(m.group("src"))
-                path = files[sid] if sid < len(files) else f"<source {sid}>"
+                number, sid = int(m.group("line")), int(m.group("src"))
+                if segments:
+                    path, number = _locate(files, segments, number)
+                else:
+                    path = files[sid] if sid < len(files) else f"<source {sid}>"
                 col = m.groupdict().get("col")
-                found.append(Diagnostic(path, number % LINE_STRIDE, int(col) if col else None,
+                found.append(Diagnostic(path, number, int(col) if col else None,
                                         m.group("sev").lower(), m.group("msg").strip()))
                 break
     return found
+
+
+class _LeakGuard:
+    """Deletes the GL objects a failing ``ctx.program()`` leaves behind.
+
+    moderngl (5.x) returns from its error path without deleting the program it
+    created nor the stages it had compiled, so every failed edit in the live
+    window used to cost a program and a shader. Programs and shaders share one
+    GL namespace, and a driver hands out new names either in increasing order
+    or as the lowest free ones (Mesa), so the objects ``ctx.program()`` creates
+    land on the first free names from the lowest free one. The guard notes
+    those names before the call; after a failure it deletes whatever lives on
+    them. The functions come from the loader moderngl itself uses (EGL,
+    GLX/GLFW or OSMesa); without one the guard does nothing.
+    """
+
+    #: free names noted: more than one program and its stages can take
+    SPARE = 8
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self._gl = _gl_functions(ctx)
+        self._names: list[int] = []
+        if self._gl is None:
+            return
+        gl = self._gl
+        name = gl.create_shader(0x8B31)  # GL_VERTEX_SHADER: the lowest free name
+        if not name:
+            return
+        gl.delete_shader(name)
+        for candidate in range(name, name + 4096):
+            if not (gl.is_program(candidate) or gl.is_shader(candidate)):
+                self._names.append(candidate)
+                if len(self._names) == self.SPARE:
+                    break
+
+    def clean(self) -> None:
+        gl = self._gl
+        for name in self._names:
+            if gl.is_program(name):
+                gl.delete_program(name)  # detaches its shaders
+        for name in self._names:
+            if gl.is_shader(name):
+                gl.delete_shader(name)
+
+
+@dataclass(frozen=True)
+class _GL:
+    create_shader: object
+    delete_shader: object
+    delete_program: object
+    is_shader: object
+    is_program: object
+
+
+def _gl_functions(ctx: moderngl.Context) -> _GL | None:
+    """The few GL functions :class:`_LeakGuard` needs, through moderngl's own loader."""
+    loader = getattr(getattr(ctx, "mglo", None), "_context", None)
+    load = getattr(loader, "load_opengl_function", None)
+    if load is None:
+        return None
+    uint, boolean = ctypes.c_uint, ctypes.c_ubyte
+    kinds = {"glCreateShader": ctypes.CFUNCTYPE(uint, uint), "glDeleteShader": ctypes.CFUNCTYPE(None, uint),
+             "glDeleteProgram": ctypes.CFUNCTYPE(None, uint), "glIsShader": ctypes.CFUNCTYPE(boolean, uint),
+             "glIsProgram": ctypes.CFUNCTYPE(boolean, uint)}
+    addresses = {name: load(name) for name in kinds}
+    if not all(addresses.values()):
+        return None
+    return _GL(*(kinds[name](addresses[name]) for name in kinds))
 
 
 def compile_program(
@@ -242,18 +391,21 @@ def compile_program(
         expanded = expand(path, roots=roots, virtual=virtual, defines=defines)
         stages[stage] = expanded
         all_files += [f for f in expanded.files if f not in all_files]
+    leaks = _LeakGuard(ctx)
     try:
         program = ctx.program(**{k: v.text for k, v in stages.items()})
     except moderngl.Error as exc:
+        leaks.clean()
         log = str(exc)
         diags: list[Diagnostic] = []
         for stage, expanded in stages.items():
             # moderngl prefixes each stage's log with its stage name.
             part = log.split(stage, 1)[1] if stage in log else ""
             part = re.split(r"\n(vertex|fragment|geometry)_shader\n", part)[0]
-            diags += map_log(part, expanded.files)
+            diags += map_log(part, expanded.files, expanded.segments)
         if not diags:
-            diags = map_log(log, stages["fragment_shader"].files)
+            stage = stages["fragment_shader"]
+            diags = map_log(log, stage.files, stage.segments)
         errors = [d for d in diags if d.severity == "error"] or diags
         if errors:
             raise ShaderError(str(errors[0]), errors) from None

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from playground.probe import context
-from playground.shaders import (LINE_STRIDE, Diagnostic, IncludeError, ShaderError, compile_program, display_path, expand,
+from playground.shaders import (Diagnostic, IncludeError, ShaderError, compile_program, display_path, expand,
                                 map_log)
 from playground import GLSL_ROOT
 
@@ -34,11 +34,23 @@ def test_each_file_is_included_once_and_lines_are_mapped(tmp_path):
     assert out.files == tuple(str(p.resolve()) for p in (root, tmp_path / "lib/a.glsl", tmp_path / "lib/b.glsl"))
     lines = out.text.splitlines()
     assert lines[0] == "#version 330 core"
-    # Entering a file starts it at line 1 of its id; leaving returns to the next line of the includer.
-    # (The id is carried in the line number too: id * LINE_STRIDE + line, since Mesa
-    # reports some errors under source 0 whatever the #line says.)
-    assert lines[lines.index("float a() { return 1.0; }") - 1] == f"#line {LINE_STRIDE + 1} 1"
-    assert "#line 3 0" in lines and "#line 4 0" in lines
+    # Every line of the expanded text maps back to the file and line that hold the same text
+    # (the files read independently here); only the #line markers are the expander's own, and the
+    # root's #version line, moved to the top, leaves a blank line at its place.
+    for physical, text in enumerate(lines[1:], start=2):
+        if text.startswith("#line "):
+            continue
+        path, line = out.locate(physical)
+        source = Path(path).read_text().splitlines()[line - 1]
+        assert source == text or (source == "#version 330 core" and text == ""), (physical, text, path, line)
+    # Each file's text starts after a marker naming its physical line and source id.
+    at = lines.index("float a() { return 1.0; }")
+    assert lines[at - 1] == f"#line {at + 1} 1"
+    assert out.locate(at + 1) == (str((tmp_path / "lib/a.glsl").resolve()), 1)
+    # The line after the second include is root line 4, and the skipped "#include a.glsl" of b.glsl
+    # leaves b.glsl's line 2 at its place.
+    assert out.locate(lines.index("out vec4 o;") + 1) == (str(root.resolve()), 4)
+    assert out.locate(lines.index("float b() { return a(); }") + 1) == (str((tmp_path / "lib/b.glsl").resolve()), 2)
 
 
 def test_include_searches_the_including_folder_then_the_roots(tmp_path):
@@ -137,10 +149,16 @@ def test_driver_log_formats(log, want):
     assert map_log(log, FILES) == [Diagnostic(*want)]
 
 
-def test_the_line_number_carries_the_source_id():
-    """Mesa sometimes says source 0 for an error in another file; the line number decides."""
-    log = f"0:{2 * LINE_STRIDE + 3}(25): error: `undefinedThing' undeclared"
-    assert map_log(log, FILES) == [Diagnostic("/lib/noise.glsl", 3, 25, "error", "`undefinedThing' undeclared")]
+def test_the_driver_line_maps_through_the_table_whatever_source_id_it_reports(tmp_path):
+    """Mesa sometimes says source 0 for an error in another file; the physical line decides."""
+    lib = write(tmp_path, "lib.glsl", "float a;\nfloat b;\nfloat c = undefinedThing;\n")
+    root = write(tmp_path, "main.frag", '#version 330 core\n#include "lib.glsl"\nout vec4 o;\n')
+    out = expand(root, defines={"HILLAIRE": 1})
+    physical = out.text.splitlines().index("float c = undefinedThing;") + 1
+    for sid in (0, 1, 5):
+        log = f"{sid}:{physical}(11): error: `undefinedThing' undeclared"
+        assert map_log(log, out.files, out.segments) == [Diagnostic(str(lib.resolve()), 3, 11, "error", "`undefinedThing' undeclared")]
+    assert out.locate(2) == ("<defines>", 1) and out.text.splitlines()[1] == "#define HILLAIRE 1"
 
 
 def test_expand_command_prints_the_expanded_source(capsys):
@@ -150,4 +168,115 @@ def test_expand_command_prints_the_expanded_source(capsys):
     out = capsys.readouterr().out
     assert out.startswith("#version 330 core\n#define PHASE_FUNCTION 3\n")
     assert "uniform float u_exposure;" in out  # the generated params.glsl
-    assert "vec3 toneMapAces(vec3 x)" in out and "#line 1 " in out
+    assert "vec3 toneMapAces(vec3 x)" in out and "\n#line " in out
+
+
+def test_an_include_chain_1000_files_deep_expands_and_maps_its_deepest_error(tmp_path):
+    """Expansion keeps its own stack: the depth of a chain is not bounded by Python's recursion limit."""
+    depth = 1000
+    for k in range(depth - 1):
+        write(tmp_path, f"chain/f{k}.glsl", f'#include "f{k + 1}.glsl"\nfloat f{k}() {{ return 1.0; }}\n')
+    deepest = write(tmp_path, f"chain/f{depth - 1}.glsl", "float good() { return 1.0; }\nfloat broken() { return undefinedThing; }\n")
+    frag = write(tmp_path, "main.frag", '#version 330 core\n#include "chain/f0.glsl"\nout vec4 o;\nvoid main() { o = vec4(broken()); }\n')
+    out = expand(frag)
+    assert len(out.files) == depth + 1 and out.files[-1] == str(deepest.resolve())
+    with pytest.raises(ShaderError) as err:
+        compile_program(context(), GLSL_ROOT / "common/fullscreen.vert", frag)
+    first = err.value.diagnostics[0]
+    assert (first.path, first.line) == (str(deepest.resolve()), 2), str(err.value)
+
+
+def test_an_error_on_the_last_line_of_a_1_2_million_line_include_names_that_file_and_line(tmp_path):
+    """No line count overflows the mapping (a stride of 10^6 lines per source id once did)."""
+    n = 1_200_000
+    big = tmp_path / "lib/big.glsl"
+    big.parent.mkdir()
+    big.write_text("//\n" * (n - 1) + "float broken() { return undefinedThing; }\n")
+    frag = write(tmp_path, "main.frag", '#version 330 core\n#include "lib/big.glsl"\nout vec4 o;\nvoid main() { o = vec4(broken()); }\n')
+    with pytest.raises(ShaderError) as err:
+        compile_program(context(), GLSL_ROOT / "common/fullscreen.vert", frag)
+    first = err.value.diagnostics[0]
+    # Measured: the old stride reported <source 2>:200000; a table off by one line reports 1200001.
+    assert (first.path, first.line) == (str(big.resolve()), n), str(err.value)
+    # The driver's line is the expanded source's own line, whatever source id it reports with it.
+    out = expand(frag)
+    physical = out.text.splitlines().index("float broken() { return undefinedThing; }") + 1
+    for sid in (0, 1, 7):
+        assert map_log(f"{sid}:{physical}(25): error: `x' undeclared", out.files, out.segments) == [
+            Diagnostic(str(big.resolve()), n, 25, "error", "`x' undeclared")]
+
+
+def test_a_byte_order_mark_at_the_start_of_the_root_or_an_include_is_ignored(tmp_path):
+    bom = "\ufeff"
+    lib = tmp_path / "lib.glsl"
+    lib.write_text(bom + "float a() { return 1.0; }\nfloat b() { return undefinedThing; }\n", encoding="utf-8")
+    frag = tmp_path / "main.frag"
+    frag.write_text(bom + '#version 330 core\n#include "lib.glsl"\nout vec4 o;\nvoid main() { o = vec4(b()); }\n',
+                    encoding="utf-8")
+    out = expand(frag)
+    assert bom not in out.text and out.text.startswith("#version 330 core\n")
+    with pytest.raises(ShaderError) as err:  # the compiler gets as far as the real error, at its line
+        compile_program(context(), GLSL_ROOT / "common/fullscreen.vert", frag)
+    first = err.value.diagnostics[0]
+    assert (first.path, first.line) == (str(lib.resolve()), 2), str(err.value)
+
+
+def test_a_nul_byte_in_an_include_is_refused_at_its_line(tmp_path):
+    (tmp_path / "lib.glsl").write_bytes(b"float a;\nfloat b\x00;\n")
+    root = write(tmp_path, "main.frag", '#include "lib.glsl"\n')
+    d = lambda n: display_path((tmp_path / n).resolve())
+    with pytest.raises(IncludeError) as err:
+        expand(root)
+    assert str(err.value) == f"{d('lib.glsl')}:2: NUL byte (byte 16); a shader is text (include chain: {d('main.frag')} -> {d('lib.glsl')})"
+
+
+@pytest.mark.parametrize("body, want", [
+    ("float a;\n#error boom\n", "2:1: error: #error boom"),
+    ("float a;\n#ifdef NEVER_DEFINED\nfloat b;\n", "2:1: error: Unterminated #if"),
+    ("float a;\nfloat b;\n#endif\n", "3:1: error: #endif without #if"),
+])
+def test_a_preprocessor_error_in_an_include_is_reported_at_its_file_and_line(tmp_path, body, want):
+    """Exact text, as Mesa's preprocessor reports it ("1:4(1): preprocessor error: #error boom")."""
+    lib = write(tmp_path, "lib.glsl", body)
+    frag = write(tmp_path, "main.frag", '#version 330 core\n#include "lib.glsl"\nout vec4 o;\nvoid main() { o = vec4(1.0); }\n')
+    with pytest.raises(ShaderError) as err:
+        compile_program(context(), GLSL_ROOT / "common/fullscreen.vert", frag)
+    if "llvmpipe" not in context().info["GL_RENDERER"]:
+        pytest.skip("the exact text is Mesa's")
+    assert str(err.value) == f"{display_path(lib.resolve())}:{want}"
+
+
+def test_mesa_preprocessor_log_lines_are_parsed():
+    log = "1:6(1): preprocessor error: Unterminated #if\n2:9(3): preprocessor warning: something odd"
+    assert map_log(log, FILES) == [Diagnostic("/lib/phase.glsl", 6, 1, "error", "Unterminated #if"),
+                                   Diagnostic("/lib/noise.glsl", 9, 3, "warning", "something odd")]
+
+
+def _live_gl_objects(ctx, names: int = 4096) -> tuple[int, int]:
+    """(programs, shaders) among GL names 1..names, by glIsProgram / glIsShader."""
+    import ctypes
+
+    load = ctx.mglo._context.load_opengl_function
+    is_program = ctypes.CFUNCTYPE(ctypes.c_ubyte, ctypes.c_uint)(load("glIsProgram"))
+    is_shader = ctypes.CFUNCTYPE(ctypes.c_ubyte, ctypes.c_uint)(load("glIsShader"))
+    return sum(bool(is_program(n)) for n in range(1, names + 1)), sum(bool(is_shader(n)) for n in range(1, names + 1))
+
+
+def test_failed_compiles_leave_no_gl_program_or_shader_behind(tmp_path, ctx):
+    """moderngl's failing ctx.program() leaks its program and the stages it had compiled."""
+    vert = GLSL_ROOT / "common/fullscreen.vert"
+    broken_fragment = write(tmp_path, "broken.frag", "#version 330 core\nout vec4 o;\nvoid main() { o = nope; }\n")
+    bad_link = write(tmp_path, "link.frag", "#version 330 core\nout vec4 o;\nfloat missing();\nvoid main() { o = vec4(missing()); }\n")
+    broken_vertex = write(tmp_path, "broken.vert", "#version 330 core\nvoid main() { gl_Position = nope; }\n")
+    good = write(tmp_path, "good.frag", "#version 330 core\nout vec4 o;\nvoid main() { o = vec4(1.0); }\n")
+    before = _live_gl_objects(ctx)
+    for _ in range(10):
+        for v, f in ((vert, broken_fragment), (vert, bad_link), (broken_vertex, good)):
+            with pytest.raises(ShaderError):
+                compile_program(ctx, v, f)
+    # Measured without the clean-up: (+20, +10) after these 30 failures (a program for each failure,
+    # and the compiled vertex shader of each failed fragment).
+    assert _live_gl_objects(ctx) == before
+    program, _ = compile_program(ctx, vert, good)  # names still hand out and work
+    assert _live_gl_objects(ctx)[0] == before[0] + 1
+    program.release()
