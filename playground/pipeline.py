@@ -196,8 +196,8 @@ def _atmosphere(values: Mapping[str, Any]) -> bool:
 
 
 def default_passes() -> list[Pass]:
-    """The frame, in order: the atmosphere's look-up tables (cached), the cloud shadow map, clouds,
-    resolve, the aerial-perspective volume, present."""
+    """The frame, in order: the atmosphere's look-up tables (cached), the cloud shadow map, the
+    aerial-perspective volume, clouds, resolve, present."""
     noise = {"u_baseNoise": "noise.base", "u_detailNoise": "noise.detail", "u_weatherMap": "noise.weather"}
     transmittance = {"u_transmittanceLut": "transmittance_lut"}
     scattering = {**transmittance, "u_multiScatteringLut": "multiscattering_lut"}
@@ -215,16 +215,16 @@ def default_passes() -> list[Pass]:
         # The clouds' Beer shadow map from the sun (docs/environment.md).
         Pass("cloud_shadow", "shadow/cloud_shadow.frag", inputs=noise, cached=True,
              size=lambda v: (v["shadow_map_size"],) * 2, enabled=lambda v: v["cloud_shadows"]),
-        CloudsPass("clouds", "render/clouds.frag",
-                   inputs={**noise, "u_blueNoiseTexture": "blue_noise", **transmittance,
-                           "u_skyAmbientLut": "sky_ambient_lut"},
-                   size=Size.RENDER),
-        ResolvePass("resolve", "render/resolve.frag", inputs={"u_depth": "depth"}, size=Size.RENDER),
         # The air between the camera and what it sees, 32 slices of 32x32 froxels, masked by the shadow map.
         Pass("aerial_perspective_lut", "atmosphere/aerial_perspective_lut.frag", inputs={**scattering, **shadow},
              size=(1024, 32), cached=True, enabled=_atmosphere),
+        CloudsPass("clouds", "render/clouds.frag",
+                   inputs={**noise, "u_blueNoiseTexture": "blue_noise", **transmittance,
+                           "u_skyAmbientLut": "sky_ambient_lut", "u_aerialPerspectiveLut": "aerial_perspective_lut"},
+                   size=Size.RENDER),
+        ResolvePass("resolve", "render/resolve.frag", inputs={"u_depth": "depth"}, size=Size.RENDER),
         PresentPass("present", "render/present.frag",
-                    inputs={"u_clouds": "resolve", "u_cloudDepth": "depth", **shadow, **transmittance,
+                    inputs={"u_clouds": "resolve", **shadow, **transmittance,
                             "u_skyViewLut": "sky_view_lut", "u_skyAmbientLut": "sky_ambient_lut",
                             "u_aerialPerspectiveLut": "aerial_perspective_lut"},
                     size=Size.OUTPUT, dtype="f1"),

@@ -29,7 +29,8 @@ RESOLUTION = (64.0, 36.0)  # the frame whose camera rays the aerial-perspective 
 
 
 def values_with(**changes):
-    return schema.override(schema.defaults(), changes, "test")
+    """The defaults without light shafts: the numpy references see the air alone, unshadowed by clouds."""
+    return schema.override(schema.defaults(), {"light_shafts": False, **changes}, "test")
 
 
 def render_lut(ctx, name, values, textures=None):

@@ -65,11 +65,12 @@ def test_run_ladder_measures_every_rung_against_the_reference():
         assert r.ms > 0 and r.image.shape == (18, 32, 3)
         assert r.row().keys() == {"rung", "step_size", "ms", "speedup", "psnr_db"}
     assert results[3].row()["step_size"] == values["step_size"] and ref.row()["step_size"] == 9.0
-    # Measured at 32x18 (llvmpipe): 57.5, 57.5, 43.0, 43.0, 36.7 and 33.2 dB; each bound is about
-    # 3 dB below. With early exit at ten times its threshold, early-exit and skip-low-density fall
-    # to 36.6 dB.
-    bounds = {"early-exit": 54.0, "skip-low-density": 54.0, "temporal-aa": 40.0, "variable-step": 40.0,
-              "half-resolution": 33.5, "quarter-resolution": 30.0}
+    # Measured at 32x18 (llvmpipe), with the atmosphere: 58.8, 58.7, 33.3, 33.3, 28.4 and 27.8 dB (the
+    # clouds' edges against the darker physical sky; without it 57.6, 57.5, 43.1, 43.1, 36.8, 33.3); each
+    # bound is about 3 dB below. With early exit at ten times its threshold, early-exit and
+    # skip-low-density fall to 36.6 dB.
+    bounds = {"early-exit": 55.0, "skip-low-density": 55.0, "temporal-aa": 30.0, "variable-step": 30.0,
+              "half-resolution": 25.5, "quarter-resolution": 25.0}
     assert {r.rung.name: r.psnr_db > bounds[r.rung.name] for r in results[1:]} == dict.fromkeys(bounds, True), \
         {r.rung.name: round(r.psnr_db, 1) for r in results[1:]}
     # The reference image is the plain reference march, rendered on its own.

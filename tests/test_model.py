@@ -150,6 +150,8 @@ def _changed_value(p: schema.Param):
             v[0] += 3000.0
         elif p.type == "color":
             v = [1.0 - c * 0.5 for c in v]
+        elif p.size == 3:  # coefficients per colour channel
+            v = [c * 1.5 for c in v]
         else:  # a gradient: move its two middle fractions
             v[1], v[2] = (v[1] + v[0]) / 2, (v[2] + v[3]) / 2
         return tuple(v)
@@ -164,19 +166,16 @@ def _changed_value(p: schema.Param):
     return float(target)
 
 
+#: what a parameter needs in view to show: the sun's disc needs the sun in front of the camera
+_SCENE = {"sun_angular_radius": {"sun_azimuth": 0.0, "sun_elevation": 13.86, "fov": 10.0, "coverage": 0.0}}  # the sun mid-frame
+
+
 def _requirements(p: schema.Param) -> dict:
-    return {name: allowed[-1] if name == "ms_octaves" else allowed[0] for name, allowed in p.requires.items()}
+    needs = {name: allowed[-1] if name == "ms_octaves" else allowed[0] for name, allowed in p.requires.items()}
+    return {**needs, **_SCENE.get(p.name, {})}
 
 
-def _wired(p: schema.Param):
-    """The parameter, marked as an expected failure while the frame does not read it yet: the atmosphere's
-    passes (glsl/atmosphere/) are not in the pipeline yet. Strict, so that wiring them in flags the mark."""
-    if p.group != "atmosphere":
-        return p
-    return pytest.param(p, marks=pytest.mark.xfail(strict=True, reason="the atmosphere is not wired into the frame yet"))
-
-
-@pytest.mark.parametrize("param", [_wired(p) for p in schema.PARAMS if p.name != "view"], ids=lambda p: p.name)
+@pytest.mark.parametrize("param", [p for p in schema.PARAMS if p.name != "view"], ids=lambda p: p.name)
 def test_every_parameter_changes_the_image(param):
     base = fast_values(**{**_requirements(param), "max_steps": 160, "step_size": 180.0})
     changed = schema.override(base, {param.name: _changed_value(param)}, "test")

@@ -37,8 +37,10 @@ def test_each_view_renders(view):
 
 #: A frame small and short enough for the numpy march: every step full (skip_empty off, the
 #: reference branch), one sample at each pixel's and each step's centre (no jitter), 8 km of
-#: ray in steps of 200 m that grow as 0.03 t beyond 6.7 km, and the early exit at T < 0.05.
-REFERENCE_FRAME = dict(blue_noise=False, taa_frames=1, skip_empty=False, max_distance=8000.0, step_size=200.0)
+#: ray in steps of 200 m that grow as 0.03 t beyond 6.7 km, and the early exit at T < 0.05; the atmosphere
+#: off (its light through the air is checked in tests/test_atmosphere.py and tests/test_environment.py).
+REFERENCE_FRAME = dict(blue_noise=False, taa_frames=1, skip_empty=False, max_distance=8000.0, step_size=200.0,
+                       atmosphere=False)  # the talk's lighting: a constant sun and a graded ambient colour
 REFERENCE_SIZE = (16, 9)
 
 

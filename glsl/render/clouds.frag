@@ -16,7 +16,9 @@
 // noise, the light march and the lighting at every step.
 //
 // Output 0: rgb = the in-scattered integral (premultiplied radiance), a = Tr(c, p),
-// so the present pass can add the sky L0 behind at full resolution. The debug
+// so the present pass can add the sky L0 behind at full resolution. With the
+// atmosphere, rgb has crossed the air to the camera (aerial perspective at the
+// cloud's depth, below). The debug
 // views put one term alone in rgb.
 // Output 1: r = the cloud's depth, the distance of the in-scattering weighted by
 // the opacity each step adds (u_maxDistance where the ray meets no cloud), which
@@ -36,6 +38,7 @@
 #include "../lighting/multiple_scattering.glsl"
 #include "../lighting/ambient.glsl"
 #include "../lighting/integration.glsl"
+#include "../atmosphere/aerial_perspective.glsl"
 
 layout(location = 0) out vec4 o_cloud;
 layout(location = 1) out vec4 o_depth;
@@ -189,6 +192,19 @@ void main() {
 #endif
     float opacity = 1.0 - state.a;
     o_depth.r = opacity > 1e-4 ? depthSum / opacity : u_maxDistance;
+  #if ATMOSPHERE && (VIEW == VIEW_FINAL || VIEW == VIEW_AERIAL)
+    // Aerial perspective at the cloud's depth, per frame, so that the temporal window averages the
+    // depth's jitter with everything else: the air between the camera and the cloud attenuates its
+    // light and scatters in its own where the cloud hides what is behind it.
+    //   L_c' = T_air(d_c) L_c + S_air(d_c) (1 - Tr_c)
+    vec4 air = aerialPerspective(uv, o_depth.r);
+    vec3 airLight = air.rgb * sunRadiance() * opacity;
+    #if VIEW == VIEW_AERIAL
+    state.rgb = airLight;
+    #else
+    state.rgb = state.rgb * air.a + airLight;
+    #endif
+  #endif
   #if VIEW == VIEW_FINAL || VIEW == VIEW_SINGLE || VIEW == VIEW_MULTIPLE || VIEW == VIEW_AMBIENT || VIEW == VIEW_AERIAL
     o_cloud = state;
   #else

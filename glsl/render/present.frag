@@ -7,13 +7,13 @@
 //
 // Behind the clouds, L0: the sky (the sky-view LUT and the sun's disc, which hold
 // the whole air along the ray), or the ground (lighting/ground.glsl) seen through
-// the air to it. Over it the clouds, whose light crosses the air in front of them
-// at the cloud's depth d_c (the opacity-weighted depth the clouds pass writes):
+// the air to it, T_air L_ground + S_air. Over it the clouds, whose light the clouds
+// pass has already carried through the air in front of them (aerial perspective
+// at the cloud's depth):
 //
-//   L = Tr_c L0 + T_air(d_c) L_c + S_air(d_c) (1 - Tr_c)
+//   L = Tr_c L0 + L_c'
 //
-// (the air's in-scattering S_air in front of the cloud is already inside L0 where
-// the cloud lets L0 through). T_air, S_air: the aerial-perspective volume.
+// T_air, S_air: the aerial-perspective volume.
 // Debug views of a term's radiance skip the sky; views of a value in [0, 1]
 // (maps, profile, density, transmittance, shadow) show it as it is.
 //
@@ -29,7 +29,6 @@
 #include "../common/tone_mapping.glsl"
 
 uniform sampler2D u_clouds;      // the resolved window at the render resolution
-uniform sampler2D u_cloudDepth;  // the clouds' depth [m] at the render resolution (this frame's)
 
 out vec4 o_color;
 
@@ -78,22 +77,17 @@ void main() {
     float tGround = groundDistance(ro, rd);
     vec3 pGround = ro + rd * max(tGround, 0.0);
 #if VIEW == VIEW_FINAL || VIEW == VIEW_AERIAL
-    // The clouds' depth, from the clouds pass's own pixel (a depth is not to be filtered across edges).
-    float depth = texelFetch(u_cloudDepth, ivec2(gl_FragCoord.xy / u_renderScale), 0).r;
-    vec4 airCloud = airTo(uv, min(depth, u_maxDistance));
     vec4 airGround = airTo(uv, tGround);
 #endif
 #if VIEW == VIEW_FINAL
     vec3 behind = tGround > 0.0 ? groundRadiance(pGround, sunDir) * airGround.a + airGround.rgb : backgroundRadiance(rd);
-    vec3 radiance = clouds.a * behind + airCloud.a * clouds.rgb + (1.0 - clouds.a) * airCloud.rgb;
-    o_color = vec4(displayed(radiance), 1.0);
+    o_color = vec4(displayed(clouds.a * behind + clouds.rgb), 1.0);
 #elif VIEW == VIEW_ATMOSPHERE
     o_color = vec4(displayed(backgroundRadiance(rd)), 1.0);
 #elif VIEW == VIEW_AERIAL
-    // What the air adds in front of what is seen: the cloud where there is one, else the ground.
-    float seen = 1.0 - clouds.a;
-    vec3 added = tGround > 0.0 ? mix(airGround.rgb, airCloud.rgb, seen) : airCloud.rgb * seen;
-    o_color = vec4(displayed(added), 1.0);
+    // What the air adds in front of what is seen: before the clouds (the clouds pass's rgb in this
+    // view), and before the ground where the clouds let it through.
+    o_color = vec4(displayed(clouds.rgb + (tGround > 0.0 ? clouds.a * airGround.rgb : vec3(0.0))), 1.0);
 #elif VIEW == VIEW_GROUND
     o_color = vec4(displayed(tGround > 0.0 ? groundRadiance(pGround, sunDir) : vec3(0.0)), 1.0);
 #elif VIEW == VIEW_SHADOW
