@@ -263,7 +263,7 @@ def run_bench(args) -> int:
     from tqdm import tqdm
 
     from .cli import _size, values_from_args
-    from .gl import create_context
+    from .gl import headless_context
     from .pipeline import save_png
 
     values = values_from_args(args)
@@ -272,19 +272,19 @@ def run_bench(args) -> int:
     if frames < 1:
         raise PlaygroundError(f"--frames {frames}: at least 1 timed frame per rung")
     out_dir = Path(args.out_dir)
-    ctx = create_context(args.backend)
-    preset = args.preset or "cumulus"
-    sys.stdout.write(describe(ctx, values, size, preset))
-    sys.stdout.flush()
+    with headless_context(args.backend) as ctx:
+        preset = args.preset or "cumulus"
+        sys.stdout.write(describe(ctx, values, size, preset))
+        sys.stdout.flush()
 
-    # Frames per rung: a warm-up of 1 to 3, the timed ones, and a window for the image.
-    total = sum(3 + frames + int(v["taa_frames"]) for _, v in ladder(values))
-    with tqdm(total=total, desc="bench", unit="frame", file=sys.stderr, leave=False) as bar:
-        def progress(name: str) -> None:
-            bar.set_description(name)
-            bar.update(1)
+        # Frames per rung: a warm-up of 1 to 3, the timed ones, and a window for the image.
+        total = sum(3 + frames + int(v["taa_frames"]) for _, v in ladder(values))
+        with tqdm(total=total, desc="bench", unit="frame", file=sys.stderr, leave=False) as bar:
+            def progress(name: str) -> None:
+                bar.set_description(name)
+                bar.update(1)
 
-        results = run_ladder(ctx, values, size, frames, progress)
+            results = run_ladder(ctx, values, size, frames, progress)
 
     sys.stdout.write(table(results))
     for r in results:

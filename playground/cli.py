@@ -106,7 +106,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def cmd_render(args) -> int:
-    from .gl import create_context
+    from .gl import headless_context
     from .pipeline import Renderer, save_png
 
     values = values_from_args(args)
@@ -114,10 +114,11 @@ def cmd_render(args) -> int:
     out = Path(args.out)
     if out.suffix.lower() != ".png":
         raise PlaygroundError(f"--out {out}: the output must be a .png file")
-    ctx = create_context(args.backend)
-    renderer = Renderer(ctx)
-    renderer.render_converged(values, size, time=time)  # the whole temporal window of a still view
-    path = save_png(renderer.read(), out)
+    with headless_context(args.backend) as ctx:
+        renderer = Renderer(ctx)
+        renderer.render_converged(values, size, time=time)  # the whole temporal window of a still view
+        path = save_png(renderer.read(), out)
+        renderer.release()
     print(f"wrote {path} ({size[0]}x{size[1]}, view {values['view']})")
     return 0
 

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
+from contextlib import contextmanager
+from typing import Iterator
 
 import moderngl
 
@@ -111,3 +113,21 @@ def create_context(backend: str = "egl") -> moderngl.Context:
     if ctx.version_code < 330:
         raise PlaygroundError(f"{backend.upper()} gave OpenGL {ctx.version_code / 100:.1f}; OpenGL 3.3 core is required")
     return ctx
+
+
+@contextmanager
+def headless_context(backend: str = "egl") -> Iterator[moderngl.Context]:
+    """A headless context for one job (a render, a bench), released at the end.
+
+    Creating a context makes it current; releasing it leaves none current, so a
+    long-lived context made before (the probes') must be made current again
+    (:func:`playground.probe.context` does).
+    """
+    ctx = create_context(backend)
+    try:
+        yield ctx
+    finally:
+        loader = ctx.extra.get("loader") if isinstance(ctx.extra, dict) else None
+        ctx.release()
+        if loader is not None:
+            loader.release()

@@ -41,12 +41,15 @@ _context: moderngl.Context | None = None
 
 
 def context() -> moderngl.Context:
-    """The shared headless context the probes use (EGL), made on first use."""
+    """The shared headless context the probes use (EGL), made on first use and made current."""
     global _context
     if _context is None:
         from .gl import create_context
 
         _context = create_context("egl")
+    # Current again each time: a context made or released since (a CLI render in the same process,
+    # a window) changes which context the thread's GL calls reach.
+    _context.__enter__()
     return _context
 
 

@@ -43,7 +43,8 @@ def ctx_session() -> moderngl.Context:
 
 @pytest.fixture
 def ctx(ctx_session: moderngl.Context) -> Iterator[moderngl.Context]:
-    """The session context, with no GL error pending before or after the test."""
+    """The session context, made current, with no GL error pending before or after the test."""
+    context()  # current again: a CLI render or a window in an earlier test changes the current context
     assert ctx_session.error == "GL_NO_ERROR", "a GL error was pending before the test"
     yield ctx_session
     assert ctx_session.error == "GL_NO_ERROR", "the test left a GL error behind"

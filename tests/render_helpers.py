@@ -22,8 +22,9 @@ _renderer: Renderer | None = None
 def renderer() -> Renderer:
     """One renderer on the shared probe context, reused across tests."""
     global _renderer
+    ctx = context()  # made current, whatever a test in between made current
     if _renderer is None:
-        _renderer = Renderer(context())
+        _renderer = Renderer(ctx)
     return _renderer
 
 

@@ -52,7 +52,7 @@ def test_render_writes_a_png_of_the_requested_size(capsys, tmp_path):
     (["--set", "phase_function=mie"], "playground: --set: phase_function=mie: not one of hg, two-lobe-hg, draine, jendersie-deon"),
     (["--set", "coverage"], "playground: --set: 'coverage' is not name=value"),
     (["--set", "cloud_bottom=5000"], "playground: --set: cloud_top=4000 must be above cloud_bottom=5000"),
-    (["--view", "densty"], "playground: --view: view=densty: not one of final, coverage, type, profile, density, transmittance, single, multiple, ambient (did you mean 'density'?)"),
+    (["--view", "densty"], "playground: --view: view=densty: not one of final, coverage, type, profile, density, transmittance, single, multiple, ambient, atmosphere, aerial, shadow, ground (did you mean 'density'?)"),
     (["--preset", "cumulous"], "playground: --preset cumulous: unknown preset (did you mean 'cumulus'?); choose one of cumulus, low-sun-halo, overcast, storm, stratocumulus, stratus or give a .toml file"),
     (["--size", "big"], "playground: --size big: expected WIDTHxHEIGHT, e.g. 640x360"),
     (["--size", "0x10"], "playground: --size 0x10: width and height must be 1 to 16384"),
@@ -163,7 +163,6 @@ def test_bare_playground_without_a_display_renders_headless(tmp_path):
 
 
 def test_osmesa_backend_renders_the_same_image(capsys, tmp_path):
-    pytest.importorskip("ctypes")
     outs = []
     for backend in ("egl", "osmesa"):
         out = tmp_path / f"{backend}.png"
