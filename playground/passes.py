@@ -41,7 +41,7 @@ _GL_TYPES = {
     0x8B56: ("b", 1), 0x8B57: ("b", 2), 0x8B58: ("b", 3), 0x8B59: ("b", 4),    # bool, bvec2..4
 }
 #: Sampler types (sampler1D..samplerCubeShadow, isampler*, usampler*, sampler2DArray...).
-_SAMPLERS = set(range(0x8B5D, 0x8B65)) | set(range(0x8DC0, 0x8DD8)) | {0x9108, 0x9109, 0x910A, 0x910B, 0x910C, 0x910D}
+SAMPLERS = _SAMPLERS = set(range(0x8B5D, 0x8B65)) | set(range(0x8DC0, 0x8DD8)) | {0x9108, 0x9109, 0x910A, 0x910B, 0x910C, 0x910D}
 
 
 def _shape(value: Any) -> tuple[str, int]:
@@ -114,6 +114,8 @@ class ProgramState:
     uses: tuple[str, ...] | None = None
     #: names of the frame's uniforms it reads, schema's and built-in (what a cached pass keys on)
     reads: tuple[str, ...] | None = None
+    #: its sampler uniforms (each must be bound by the pass)
+    samplers: tuple[str, ...] | None = None
 
     def release(self) -> None:
         self.vao.release()

@@ -49,7 +49,7 @@ from . import GLSL_ROOT, bluenoise, schema
 from .errors import PlaygroundError
 from .files import atomic_write
 from .noise import NoiseTextures
-from .passes import Pass, ProgramStates, Size, check_program, draw
+from .passes import SAMPLERS as _SAMPLERS, Pass, ProgramStates, Size, check_program, draw
 from .shaders import ProgramCache, ShaderError
 
 log = logging.getLogger(__name__)
@@ -210,16 +210,17 @@ def default_passes() -> list[Pass]:
              cached=True, enabled=_atmosphere),
         Pass("sky_view_lut", "atmosphere/sky_view_lut.frag", inputs=scattering, size=(192, 108), cached=True,
              enabled=_atmosphere),
-        Pass("sky_ambient_lut", "atmosphere/sky_ambient_lut.frag", inputs=scattering, size=(3, 1), cached=True,
-             enabled=_atmosphere, filter=moderngl.NEAREST),
         # The clouds' Beer shadow map from the sun (docs/environment.md).
         Pass("cloud_shadow", "shadow/cloud_shadow.frag", inputs=noise, cached=True,
              size=lambda v: (v["shadow_map_size"],) * 2, enabled=lambda v: v["cloud_shadows"]),
+        # The sky's light on the clouds and the ground, the ground's share under the clouds' shadow.
+        Pass("sky_ambient_lut", "atmosphere/sky_ambient_lut.frag", inputs={**scattering, **shadow}, size=(3, 1), cached=True,
+             enabled=_atmosphere, filter=moderngl.NEAREST),
         # The air between the camera and what it sees, 32 slices of 32x32 froxels, masked by the shadow map.
         Pass("aerial_perspective_lut", "atmosphere/aerial_perspective_lut.frag", inputs={**scattering, **shadow},
              size=(1024, 32), cached=True, enabled=_atmosphere),
         CloudsPass("clouds", "render/clouds.frag",
-                   inputs={**noise, "u_blueNoiseTexture": "blue_noise", **transmittance,
+                   inputs={**noise, "u_blueNoiseTexture": "blue_noise", **transmittance, **shadow,
                            "u_skyAmbientLut": "sky_ambient_lut", "u_aerialPerspectiveLut": "aerial_perspective_lut"},
                    size=Size.RENDER),
         ResolvePass("resolve", "render/resolve.frag", inputs={"u_depth": "depth"}, size=Size.RENDER),
@@ -547,6 +548,18 @@ class Renderer:
             uniforms[sampler] = unit
         return {**uniforms, **p.extra_uniforms(self, frame, len(p.inputs))}
 
+    def _check_samplers(self, p: Pass, program: moderngl.Program, uniforms: Mapping[str, Any]) -> None:
+        """Every sampler the program reads must be bound by the pass: an unbound one reads unit 0,
+        and a 2-D and a 3-D sampler on one unit make every draw fail (GL_INVALID_OPERATION)."""
+        state = self._states.get(program)
+        if state.samplers is None:
+            state.samplers = tuple(name for name in program
+                                   if isinstance(program[name], moderngl.Uniform) and program[name].gl_type in _SAMPLERS)
+        missing = [name for name in state.samplers if name not in uniforms]
+        if missing:
+            raise ShaderError(f"{p.where(self.glsl_root)}: the shader reads {', '.join(missing)}, which pass "
+                              f"{p.name!r} does not bind (add it to the pass's inputs)")
+
     def _run(self, p: Pass, frame: Frame) -> moderngl.Program:
         program = self.programs.get(self.glsl_root / VERTEX, self.glsl_root / p.fragment,
                                     {**schema.defines(frame.values), **p.extra_defines(frame.values, frame)})
@@ -562,6 +575,7 @@ class Renderer:
                 frame.versions[p.name] = p.version
                 return program
         uniforms = self._bind_inputs(p, frame)
+        self._check_samplers(p, program, uniforms)
         # Each pass binds its target before its timer query begins: a tiling rasteriser
         # (llvmpipe) bins the query's begin into the scene of the bound framebuffer, so a
         # query begun earlier would also time the tail of the previous pass.

@@ -314,7 +314,7 @@ PARAMS: tuple[Param, ...] = (
        0.0, 80000.0, unit="m", requires={"atmosphere": (True,)}),
     _p("ozone_width", "float", 15000.0, "atmosphere", "Half-width of the ozone's tent profile (0 at ozone_center +- this).",
        1000.0, 50000.0, unit="m", requires={"atmosphere": (True,)}),
-    _p("ground_albedo", "color", (0.3, 0.3, 0.3), "atmosphere",
+    _p("ground_albedo", "color", (0.14, 0.13, 0.11), "atmosphere",
        "Albedo of the ground (Lambertian), lighting the air and the clouds from below.", 0.0, 1.0,
        requires={"atmosphere": (True,)}),
     _p("atmosphere_height", "float", 100000.0, "atmosphere", "Height of the atmosphere's top above the ground.",

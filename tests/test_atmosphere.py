@@ -24,7 +24,7 @@ from playground.shaders import compile_program
 from atmosphere_reference import Air, transmittance_lut_params
 
 SIZES = {"transmittance_lut": (256, 64), "multiscattering_lut": (32, 32), "sky_view_lut": (192, 108),
-         "aerial_perspective_lut": (256, 16), "sky_ambient_lut": (2, 1)}
+         "aerial_perspective_lut": (256, 16), "sky_ambient_lut": (3, 1)}
 RESOLUTION = (64.0, 36.0)  # the frame whose camera rays the aerial-perspective LUT follows
 
 
@@ -259,12 +259,14 @@ def test_sun_disc_is_limb_darkened_normalised_and_zero_outside(probe, single):
 
 # ---- sky ambient -------------------------------------------------------------------------------------------
 
-def test_sky_ambient_grades_from_the_ground_below_to_the_sky_above(probe, single):
-    above, below = single.am_data[0, 0, :3], single.am_data[0, 1, :3]
-    assert above[2] > above[0] > 0  # the open sky is blue
-    got = single.probe(probe, "skyAmbient(h)", "sky_ambient.glsl", h=np.array([0.0, 0.5, 1.0]))
-    # Planted bug (below and above swapped in sky_ambient.glsl): fails by 90 %.
-    np.testing.assert_allclose(got, [below, (below + above) / 2, above], rtol=1e-5)
+def test_sky_ambient_lookups_read_their_hemispheres(probe, single):
+    """Texel 0: the sky above the layer's middle, 1: what lies below it, 2: the sky above the ground."""
+    texels = single.am_data[0, :3, :3]
+    assert texels[0, 2] > texels[0, 0] > 0 and texels[2, 2] > texels[2, 0] > 0  # the open sky is blue
+    got = single.probe(probe, "mat3(skyAboveRadiance(), skyBelowRadiance(), skyGroundRadiance())[int(i)]",
+                       "sky_ambient.glsl", i=np.array([0.0, 1.0, 2.0]))
+    # Planted bug (texels 0 and 1 swapped in sky_ambient.glsl): off by 90 %.
+    np.testing.assert_allclose(got, texels, rtol=1e-6)
 
 
 # ---- schema --------------------------------------------------------------------------------------------------

@@ -4,7 +4,8 @@
 //
 //   L = sum_i T_i S_i dt (1 - exp(-sigma_t dt)) / (sigma_t dt),   T_{i+1} = T_i exp(-sigma_t dt)
 //   S = V(x) T_sun(x) (sigma_s,R p_R(mu) + sigma_s,M p_M(mu)) + (sigma_s,R + sigma_s,M) psi_ms(x)
-//   (+ T_end T_sun albedo / pi max(0, n.l) where the ray ends on the ground)
+//   (+ T_end T_sun T_clouds albedo / pi max(0, n.l) where the ray ends on the ground,
+//    T_clouds from the cloud shadow map)
 //
 // Steps are quadratically spaced (t_i = t_max (i / N)^2, sampled at their
 // midpoints): denser near the start, where a ray leaving the camera meets the
@@ -32,7 +33,7 @@ struct Scattering {
 const int SCATTER_ISOTROPIC = 1;  // phase 1 / (4 pi) instead of Rayleigh and Mie; sums the transfer
 const int SCATTER_MULTIPLE = 2;   // adds sigma_s psi_ms (the multiple-scattering LUT)
 const int SCATTER_GROUND = 4;     // adds the lit ground where the ray ends on it
-const int SCATTER_SHADOWED = 8;   // the sun term times sunVisibility(p)
+const int SCATTER_SHADOWED = 8;   // the sun term times sunVisibility(p), the ground's by its cloud shadow
 
 bool has(int flags, int flag) { return (flags / flag) % 2 == 1; }
 
@@ -69,8 +70,12 @@ Scattering integrateScattering(vec3 o, vec3 d, float tMax, vec3 sunDir, int step
         s.transmittance *= exp(-m.extinction * dt);
     }
     if (has(flags, SCATTER_GROUND) && segment.z > 0.5 && segment.y <= tMax) {
-        float cosSun = dot(upAt(o + d * t1), sunDir);
-        s.radiance += s.transmittance * atmosphereTransmittance(0.0, cosSun) * max(cosSun, 0.0) * u_groundAlbedo / PI;
+        vec3 ground = o + d * t1;
+        float cosSun = dot(upAt(ground), sunDir);
+        // Shadowed: the clouds' shadow on that ground (their direct beam's transmittance).
+        float clouds = has(flags, SCATTER_SHADOWED) ? cloudShadow(ground) : 1.0;
+        s.radiance += s.transmittance * atmosphereTransmittance(0.0, cosSun) * max(cosSun, 0.0) * u_groundAlbedo / PI
+                      * clouds;
     }
     return s;
 }

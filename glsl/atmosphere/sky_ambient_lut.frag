@@ -45,7 +45,7 @@ void main() {
             float phi = 2.0 * PI * (float(j) + 0.5) / float(AMBIENT_SQRT_DIRECTIONS);
             float r = sqrt(r2);
             vec3 dir = normal * sqrt(1.0 - r2) + r * (cos(phi) * tangent + sin(phi) * bitangent);
-            sum += integrateScattering(x, dir, 1e30, sunDir, AMBIENT_STEPS, SCATTER_MULTIPLE | SCATTER_GROUND).radiance;
+            sum += integrateScattering(x, dir, 1e30, sunDir, AMBIENT_STEPS, SCATTER_MULTIPLE | SCATTER_GROUND | SCATTER_SHADOWED).radiance;
         }
     }
     o_ambient = vec4(sum / float(AMBIENT_SQRT_DIRECTIONS * AMBIENT_SQRT_DIRECTIONS), 1.0);

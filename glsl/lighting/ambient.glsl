@@ -2,12 +2,23 @@
 // layer (the base sees less open sky than the top). Isotropic, so its phase
 // integral is 1 and the in-scattered source is sigma_s * rho * L_ambient.
 //
-// With the physical atmosphere, the sky's own irradiance from above and from
-// below (the sky-ambient LUT, atmosphere/sky_ambient.glsl), times E and a tint
-// for art direction (white by default):
+// With the physical atmosphere, the sky's own light from above and from below
+// (the sky-ambient LUT, atmosphere/sky_ambient.glsl: each hemisphere's
+// irradiance over pi), times E and a tint for art direction (white by default),
+// each crossing the cloud between the sample and that hemisphere by the
+// two-stream transmittance t_d (lighting/cloud_transmittance.glsl): from the
+// cloud shadow map, the optical depth toward the sun above the sample, tau_s, and
+// the rest of its shadow ray's, below it, made vertical by mu_s:
+// tau_a = tau_s mu_s, tau_b = (tau_max - tau_s) mu_s. The sunlight the cloud above has scattered arrives as diffuse light,
+// the share of t_d beyond the direct beam. In-scattering with a phase function
+// close to isotropic for diffuse light sees the mean of the two hemispheres:
 //
-//   L_ambient(h) = E sky_ambient_tint mix(L_below, L_above, h)
+//   L_above' = L_above t_d(tau_a) + mu_s / pi T_atm (t_d(tau_a) - exp(-tau_s))
+//   L_below' = L_below t_d(tau_b)
+//   L_ambient = E sky_ambient_tint (L_above' + L_below') / 2
 //
+// (the diffuse light is what the octaves' short march toward the sun misses deep
+// in a deck, and what greys an overcast's base);
 // without it, a colour graded by ambient_bottom:
 //
 //   L_ambient(h) = ambient_color * ambient_strength * mix(ambient_bottom, 1, h)
@@ -17,11 +28,37 @@
 
 #include "params.glsl"
 #include "sun.glsl"
+#include "sunlight.glsl"
+#include "cloud_transmittance.glsl"
+#include "../shadow/cloud_shadow.glsl"
 #include "../atmosphere/sky_ambient.glsl"
 
-vec3 ambientRadiance(float h) {
+// What a ray's ambient light needs, found once where it meets the layer.
+struct Ambient {
+    float mu;     // cos of the sun's zenith angle there
+    vec3 sunTop;  // E T_atm at the layer's top
+};
+
+Ambient rayAmbient(vec3 p, vec3 sunDir, Sunlight light) {
+    vec3 up = normalize(p - vec3(0.0, -u_planetRadius, 0.0));
+    return Ambient(max(dot(up, sunDir), 0.0), light.top);
+}
+
+vec3 ambientRadiance(Ambient a, vec3 p, float h) {
+    h = clamp(h, 0.0, 1.0);
 #if ATMOSPHERE
-    return skyAmbient(h) * sunRadiance() * u_skyAmbientTint;
+    vec2 tau = cloudShadowDepths(p);
+    float t = cloudDiffuseTransmittance(tau.x * a.mu);
+    vec3 e = sunRadiance() * u_skyAmbientTint;
+    vec3 above = skyAboveRadiance() * e * t + a.mu / PI * a.sunTop * max(t - exp(-tau.x), 0.0) * u_skyAmbientTint;
+    vec3 below = skyBelowRadiance() * e * cloudDiffuseTransmittance((tau.y - tau.x) * a.mu);
+    return 0.5 * (above + below);
+#else
+    return u_ambientColor * u_ambientStrength * mix(u_ambientBottom, 1.0, h);
 #endif
-    return u_ambientColor * u_ambientStrength * mix(u_ambientBottom, 1.0, clamp(h, 0.0, 1.0));
+}
+
+// Out of any cloud: the clear sky's ambient light at p (or the teaching model's constant).
+vec3 ambientRadiance(vec3 p, float h) {
+    return ambientRadiance(Ambient(1.0, vec3(0.0)), p, h);
 }

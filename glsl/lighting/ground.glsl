@@ -2,18 +2,32 @@
 // lit by the sun through the air and the clouds (the cloud shadow map), and by
 // the sky from its upper hemisphere:
 //
-//   L_ground = albedo / pi (E cos(theta_s) T_atm(p) T_clouds(p) + E_sky)
+//   L_ground = albedo / pi (E cos(theta_s) T_atm(p) T_clouds(p) + E_sky t_d)
+//
+// Through a cloud of optical depth tau toward the sun the direct beam keeps
+// exp(-tau); what the cloud scatters forward arrives as diffuse light, so the
+// total that crosses it is the two-stream transmittance of a conservatively
+// scattering slab of vertical optical depth tau_v = tau cos(theta_s) and
+// asymmetry g (0.85 for cloud droplets):
+//
+//   T_clouds = max(exp(-tau), t_d),   t_d = 1 / (1 + 3/4 (1 - g) tau_v)
+//
+// (the grey light under an overcast); the sky's light crosses the deck by t_d too.
+// With no cloud both are 1.
 //
 // E_sky, the sky's irradiance on the ground: with the physical atmosphere
 // pi E L_above(0) from the sky-ambient LUT's ground texel (atmosphere/sky_ambient.glsl);
 // without it, pi times the constant ambient radiance.
 //
 // Reference: S. Hillaire, "A Scalable and Production Ready Sky and Atmosphere
-// Rendering Technique", EGSR 2020, section 5.6; docs/environment.md.
+// Rendering Technique", EGSR 2020, section 5.6; C. F. Bohren, "Multiple scattering
+// of light and some of its observable consequences", Am. J. Phys. 55, 1987 (the
+// two-stream transmittance of a cloud); docs/environment.md.
 
 #include "params.glsl"
 #include "sun.glsl"
 #include "ambient.glsl"
+#include "cloud_transmittance.glsl"
 #include "../common/math.glsl"
 #include "../model/layer.glsl"
 #include "../shadow/cloud_shadow.glsl"
@@ -36,24 +50,22 @@ vec3 groundAlbedo() {
 // The sky's irradiance on the ground over pi (the radiance of a uniform sky giving it).
 vec3 groundSkyRadiance() {
 #if ATMOSPHERE
-    return texelFetch(u_skyAmbientLut, ivec2(2, 0), 0).rgb * sunRadiance() * u_skyAmbientTint;
+    return skyGroundRadiance() * sunRadiance() * u_skyAmbientTint;
 #else
     return u_ambientColor * u_ambientStrength;
 #endif
 }
 
-// Sunlight reaching the ground point p, before the cosine: E T_atm(p) T_clouds(p).
-vec3 groundSunlight(vec3 p, vec3 sunDir) {
+vec3 groundRadiance(vec3 p, vec3 sunDir) {
+    vec3 n = normalize(p - vec3(0.0, -u_planetRadius, 0.0));
+    float cosSun = max(dot(n, sunDir), 0.0);
+    float tau = cloudShadowOpticalDepth(p);
+    float diffuse = cloudDiffuseTransmittance(tau * cosSun);
 #if ATMOSPHERE
     vec3 air = transmittanceToSun(p, sunDir);
 #else
     vec3 air = vec3(step(0.0, sunDir.y));
 #endif
-    return sunRadiance() * air * cloudShadow(p);
-}
-
-vec3 groundRadiance(vec3 p, vec3 sunDir) {
-    vec3 n = normalize(p - vec3(0.0, -u_planetRadius, 0.0));
-    vec3 irradiance = groundSunlight(p, sunDir) * max(dot(n, sunDir), 0.0) + PI * groundSkyRadiance();
-    return groundAlbedo() / PI * irradiance;
+    vec3 sun = sunRadiance() * air * cosSun * max(exp(-tau), diffuse);
+    return groundAlbedo() / PI * (sun + PI * groundSkyRadiance() * diffuse);
 }

@@ -73,8 +73,9 @@ float fullDensity(vec3 p, vec2 cheap) {
 #endif
 }
 
-// The octaves' weighted phase values for this pixel's ray (set once in main).
+// The octaves' weighted phase values for this pixel's ray, and its ambient light (set once in main).
 float rayPhases[MAX_SCATTERING_OCTAVES];
+Ambient rayLight;
 
 // The in-scattered source sigma_s * L_scat at p (or the debug view's term) for
 // density rho and optical depth toward the sun tauSun.
@@ -89,10 +90,10 @@ vec3 inScatteredSource(vec3 p, float rho, float tauSun, float cosTheta, vec3 sun
 #elif VIEW == VIEW_MULTIPLE
     return u_sigmaS * rho * sun * scatteringOctavesFromPhases(rayPhases, tauSun, 1, u_msOctaves, abc.x);
 #elif VIEW == VIEW_AMBIENT
-    return u_sigmaS * rho * ambientRadiance(layerFraction(p));
+    return u_sigmaS * rho * ambientRadiance(rayLight, p, layerFraction(p));
 #else
     return u_sigmaS * rho * (sun * scatteringOctavesFromPhases(rayPhases, tauSun, 0, u_msOctaves, abc.x)
-                             + ambientRadiance(layerFraction(p)));
+                             + ambientRadiance(rayLight, p, layerFraction(p)));
 #endif
 }
 
@@ -110,6 +111,7 @@ void main() {
     vec2 segment = layerSegment(ro, rd, u_maxDistance);
     vec3 sunDir = sunDirection();
     Sunlight light = raySunlight(ro + rd * segment.x, sunDir);  // E through the air, at the layer's base and top
+    rayLight = rayAmbient(ro + rd * segment.x, sunDir, light);   // the sky's light, and the deck above
     float cosTheta = dot(rd, sunDir);  // between the sunlight's and the scattered light's directions
     float sigmaT = u_sigmaS + u_sigmaA;
     vec3 abc = vec3(u_msA, u_msB, u_msC);

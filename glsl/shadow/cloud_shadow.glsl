@@ -7,16 +7,22 @@
 #include "params.glsl"
 #include "shadow_frame.glsl"
 
-float cloudShadowOpticalDepth(vec3 p) {
+// vec2(tau(p), tau_max): the clouds' optical depth from the sun's side to p, and that of the
+// whole shadow-map ray through p (one fetch); 0 outside the map or without cloud shadows.
+vec2 cloudShadowDepths(vec3 p) {
 #if CLOUD_SHADOWS
     ShadowFrame f = shadowFrame();
     vec3 c = shadowCoordinates(f, p);
-    if (any(lessThan(c.xy, vec2(0.0))) || any(greaterThan(c.xy, vec2(1.0)))) return 0.0;
+    if (any(lessThan(c.xy, vec2(0.0))) || any(greaterThan(c.xy, vec2(1.0)))) return vec2(0.0);
     vec3 s = textureLod(u_cloudShadowMap, c.xy, 0.0).rgb;
-    return min(s.b, s.g * max(0.0, c.z - s.r));
+    return vec2(min(s.b, s.g * max(0.0, c.z - s.r)), s.b);
 #else
-    return 0.0;
+    return vec2(0.0);
 #endif
+}
+
+float cloudShadowOpticalDepth(vec3 p) {
+    return cloudShadowDepths(p).x;
 }
 
 float cloudShadow(vec3 p) {
