@@ -21,7 +21,7 @@ from playground import presets, schema
 from playground.gl import create_context
 from playground.pipeline import RENDER_SCALES, Renderer
 
-SIZE = (320, 180)
+SIZE = (640, 360)
 
 
 @pytest.fixture(scope="module")

@@ -44,11 +44,12 @@ from imgui_bundle import imgui, implot  # isort: skip
 import glfw  # isort: skip
 import moderngl
 
-from . import GLSL_ROOT, presets, schema, ui
+from . import GLSL_ROOT, PRESETS_ROOT, presets, schema, ui
 from .camera import CameraControl
 from .capture import FrameTimes, Screenshots
 from .controls import InputControls
 from .errors import PlaygroundError
+from .files import remove_stale_temporaries
 from .pipeline import Renderer
 from .session import PresetSession
 from .shaders import ShaderError
@@ -134,6 +135,8 @@ class App:
         if preset is None:
             preset = presets.DEFAULT_PRESET
         preset_file = presets.resolve(preset)  # a preset that does not exist is refused here
+        for folder in {PRESETS_ROOT.resolve(), preset_file.resolve().parent}:
+            remove_stale_temporaries(folder)  # left by saves killed before their rename
 
         self._open_window(size, title, vsync)
         self.ctx = moderngl.create_context(require=330)

@@ -35,19 +35,20 @@
 
 // What a ray's ambient light needs, found once where it meets the layer.
 struct Ambient {
-    float mu;     // cos of the sun's zenith angle there
-    vec3 sunTop;  // E T_atm at the layer's top
+    float mu;             // cos of the sun's zenith angle there
+    vec3 sunTop;          // E T_atm at the layer's top
+    ShadowFrame shadows;  // the cloud shadow map's frame
 };
 
 Ambient rayAmbient(vec3 p, vec3 sunDir, Sunlight light) {
     vec3 up = normalize(p - vec3(0.0, -u_planetRadius, 0.0));
-    return Ambient(max(dot(up, sunDir), 0.0), light.top);
+    return Ambient(max(dot(up, sunDir), 0.0), light.top, shadowFrame());
 }
 
 vec3 ambientRadiance(Ambient a, vec3 p, float h) {
     h = clamp(h, 0.0, 1.0);
 #if ATMOSPHERE
-    vec2 tau = cloudShadowDepths(p);
+    vec2 tau = cloudShadowDepths(a.shadows, p);
     float t = cloudDiffuseTransmittance(tau.x * a.mu);
     vec3 e = sunRadiance() * u_skyAmbientTint;
     vec3 above = skyAboveRadiance() * e * t + a.mu / PI * a.sunTop * max(t - exp(-tau.x), 0.0) * u_skyAmbientTint;
@@ -60,5 +61,5 @@ vec3 ambientRadiance(Ambient a, vec3 p, float h) {
 
 // Out of any cloud: the clear sky's ambient light at p (or the teaching model's constant).
 vec3 ambientRadiance(vec3 p, float h) {
-    return ambientRadiance(Ambient(1.0, vec3(0.0)), p, h);
+    return ambientRadiance(Ambient(1.0, vec3(0.0), shadowFrame()), p, h);
 }

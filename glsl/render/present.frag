@@ -77,10 +77,15 @@ void main() {
     float tGround = groundDistance(ro, rd);
     vec3 pGround = ro + rd * max(tGround, 0.0);
 #if VIEW == VIEW_FINAL || VIEW == VIEW_AERIAL
-    vec4 airGround = airTo(uv, tGround);
+    // Branches, not selects: a software rasteriser skips a branch that no pixel of its group takes,
+    // so the sky's pixels pay nothing for the ground and the ground's nothing for the sky.
+    vec4 airGround = vec4(0.0, 0.0, 0.0, 1.0);
+    if (tGround > 0.0) airGround = airTo(uv, tGround);
 #endif
 #if VIEW == VIEW_FINAL
-    vec3 behind = tGround > 0.0 ? groundRadiance(pGround, sunDir) * airGround.a + airGround.rgb : backgroundRadiance(rd);
+    vec3 behind;
+    if (tGround > 0.0) behind = groundRadiance(pGround, sunDir) * airGround.a + airGround.rgb;
+    else behind = backgroundRadiance(rd);
     o_color = vec4(displayed(clouds.a * behind + clouds.rgb), 1.0);
 #elif VIEW == VIEW_ATMOSPHERE
     o_color = vec4(displayed(backgroundRadiance(rd)), 1.0);

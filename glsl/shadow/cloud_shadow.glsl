@@ -9,9 +9,9 @@
 
 // vec2(tau(p), tau_max): the clouds' optical depth from the sun's side to p, and that of the
 // whole shadow-map ray through p (one fetch); 0 outside the map or without cloud shadows.
-vec2 cloudShadowDepths(vec3 p) {
+// The frame is the same for every pixel: a caller with many points builds it once.
+vec2 cloudShadowDepths(ShadowFrame f, vec3 p) {
 #if CLOUD_SHADOWS
-    ShadowFrame f = shadowFrame();
     vec3 c = shadowCoordinates(f, p);
     if (any(lessThan(c.xy, vec2(0.0))) || any(greaterThan(c.xy, vec2(1.0)))) return vec2(0.0);
     vec3 s = textureLod(u_cloudShadowMap, c.xy, 0.0).rgb;
@@ -19,6 +19,10 @@ vec2 cloudShadowDepths(vec3 p) {
 #else
     return vec2(0.0);
 #endif
+}
+
+vec2 cloudShadowDepths(vec3 p) {
+    return cloudShadowDepths(shadowFrame(), p);
 }
 
 float cloudShadowOpticalDepth(vec3 p) {
