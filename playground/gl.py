@@ -131,3 +131,20 @@ def headless_context(backend: str = "egl") -> Iterator[moderngl.Context]:
         ctx.release()
         if loader is not None:
             loader.release()
+
+
+_OBJECT_KINDS = ("Program", "Shader", "VertexArray", "Texture", "Framebuffer", "Buffer")
+
+
+def live_objects(ctx: moderngl.Context, names: int = 8192) -> dict[str, int]:
+    """Kind -> how many of GL names 1..``names`` are live objects of that kind in ``ctx`` (current),
+    counted with glIsProgram and its kin: what leak tests and ``benchmarks/reload_leaks.py`` watch."""
+    loader = getattr(getattr(ctx, "mglo", None), "_context", None)
+    load = getattr(loader, "load_opengl_function", None)
+    if load is None:
+        raise PlaygroundError("live_objects: this moderngl context exposes no GL loader")
+    counts = {}
+    for kind in _OBJECT_KINDS:
+        is_kind = ctypes.CFUNCTYPE(ctypes.c_ubyte, ctypes.c_uint)(load(f"glIs{kind}"))
+        counts[kind] = sum(bool(is_kind(i)) for i in range(1, names + 1))
+    return counts

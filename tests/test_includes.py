@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from playground.probe import context
+from playground.gl import live_objects
 from playground.shaders import (Diagnostic, IncludeError, ShaderError, compile_program, display_path, expand,
                                 map_log)
 from playground import GLSL_ROOT
@@ -252,14 +253,10 @@ def test_mesa_preprocessor_log_lines_are_parsed():
                                    Diagnostic("/lib/noise.glsl", 9, 3, "warning", "something odd")]
 
 
-def _live_gl_objects(ctx, names: int = 4096) -> tuple[int, int]:
-    """(programs, shaders) among GL names 1..names, by glIsProgram / glIsShader."""
-    import ctypes
-
-    load = ctx.mglo._context.load_opengl_function
-    is_program = ctypes.CFUNCTYPE(ctypes.c_ubyte, ctypes.c_uint)(load("glIsProgram"))
-    is_shader = ctypes.CFUNCTYPE(ctypes.c_ubyte, ctypes.c_uint)(load("glIsShader"))
-    return sum(bool(is_program(n)) for n in range(1, names + 1)), sum(bool(is_shader(n)) for n in range(1, names + 1))
+def _live_gl_objects(ctx) -> tuple[int, int]:
+    """(programs, shaders) alive in the context."""
+    counts = live_objects(ctx)
+    return counts["Program"], counts["Shader"]
 
 
 def test_failed_compiles_leave_no_gl_program_or_shader_behind(tmp_path, ctx):

@@ -83,8 +83,8 @@ def test_reloads_leave_no_gl_object_and_no_cache_entry_behind(tmp_path):
     GL program and its shaders (moderngl's error path)."""
     import shutil
 
-    from gl_objects import live_objects
     from playground import GLSL_ROOT
+    from playground.gl import live_objects
     from playground.pipeline import Renderer
     from playground.probe import context
     from render_helpers import fast_values
@@ -97,14 +97,14 @@ def test_reloads_leave_no_gl_object_and_no_cache_entry_behind(tmp_path):
     values = fast_values()
     try:
         renderer.render(values, (16, 16))
-        before, states = live_objects(), len(renderer._states)
+        before, states = live_objects(renderer.ctx), len(renderer._states)
         for i in range(200):
             broken = i % 2 == 1
             tone.write_text(original + ("this is not glsl;\n" if broken else f"\n// edit {i}\n"))
             renderer.programs.refresh()
             renderer.render(values, (16, 16))
             assert (len(renderer.programs.errors) == 1) == broken
-        after = live_objects()
+        after = live_objects(renderer.ctx)
         assert after == before, {k: after[k] - before[k] for k in before}
         assert len(renderer._states) == states
     finally:
