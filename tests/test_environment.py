@@ -174,27 +174,32 @@ def shadow_texel_indices():
 def test_cloud_shadows_darken_the_ground_by_the_clouds_transmittance():
     """Ground points at the shadow map's 32x32 texel centres, coverage 0.6: where the 1024-step
     direct march toward the sun says T_clouds < 0.5 the mean ground radiance is below that where
-    T_clouds > 0.95, by the sunlight's share the march predicts; with cloud_shadows off the
+    T_clouds > 0.95, by what docs/environment.md's ground predicts from the march's optical depth
+    tau: the sunlight by max(exp(-tau), t_d) and the sky's by t_d, the two-stream transmittance
+    t_d = 1 / (1 + 0.75 (1 - 0.85) tau cos(theta_s)) (Bohren 1987); with cloud_shadows off the
     shadowed points are as bright as the lit ones (the sun term is the same over 8 km).
-    Measured (r, g, b): shadowed / lit = 0.112, 0.163, 0.282 against the prediction 0.112, 0.164,
-    0.283 (bound 0.03; 255 shadowed and 716 lit points); with cloud_shadows off 0.9989 (bound
-    2e-3). Planted in ground.glsl: cloudShadow() left out of groundSunlight gives 0.999; the
-    shadow applied to the sky term too gives 0.063 against the prediction."""
+    Measured (r, g, b): shadowed / lit = 0.675 against the prediction 0.675 (bound 0.03; 255
+    shadowed and 716 lit points); with cloud_shadows off 0.9989 (bound 2e-3). Planted in
+    ground.glsl: the direct beam alone, exp(-tau) (no diffuse light through the cloud), gives
+    0.105, 0.151, 0.260; the cloud's shadow left out gives 0.999."""
     r = renderer()
     values = fast_values(**SHADOW)
     r.render(values, (16, 16))
     i, j = shadow_texel_indices()
     point = "shadowTexelPoint(i, j, 0.0)"
-    march = probe(r, f"directSunTransmittance({point}, 1024)", ["direct_sun_march.glsl"], i=i, j=j)
+    march = probe(r, f"directSunTransmittance({point}, 1024)", ["direct_sun_march.glsl"], i=i, j=j).astype(np.float64)
     ground = probe(r, f"groundRadiance({point}, sunDirection())", ["direct_sun_march.glsl", "lighting/ground.glsl"],
                    i=i, j=j)[:, :3].astype(np.float64)
     dark, lit = march < 0.5, march > 0.95
     assert dark.sum() > 50 and lit.sum() > 50, (dark.sum(), lit.sum())
     sky = np.array(values["ground_albedo"]) * sun_illuminance(values) * sky_term(r)
     sun_lit = ground[lit].mean(0) - sky
-    predicted = (sky + sun_lit * march[dark].mean()) / (sky + sun_lit)
+    tau = -np.log(np.maximum(march[dark], 1e-30))
+    diffuse = 1.0 / (1.0 + 0.75 * (1.0 - 0.85) * tau * np.sin(np.radians(values["sun_elevation"])))
+    shade = np.maximum(march[dark], diffuse)
+    predicted = (sky * diffuse.mean() + sun_lit * shade.mean()) / (sky + sun_lit)
     ratio = ground[dark].mean(0) / ground[lit].mean(0)
-    assert np.all(ratio < 0.6) and np.abs(ratio - predicted).max() < 0.03, (ratio, predicted)
+    assert np.all(ratio < 0.9) and np.abs(ratio - predicted).max() < 0.03, (ratio, predicted)
 
     r.render(fast_values(**{**SHADOW, "cloud_shadows": False}), (16, 16))
     free = probe(r, f"groundRadiance({point}, sunDirection())", ["direct_sun_march.glsl", "lighting/ground.glsl"],
@@ -373,12 +378,11 @@ def test_cameras_above_the_layer_see_ground_and_sky(position, target, sky_least)
     assert np.all(got[~hit] == -1.0)
 
 
-@pytest.mark.xfail(strict=True, reason="the aerial-perspective LUT ends 32 km from the camera: from 100 km up "
-                   "the air in front of the ground is lost (present.frag applies the last slice)")
 def test_the_ground_seen_from_space_is_seen_through_the_air():
     """From 100 km up the ground is behind the whole atmosphere: the final view's ground pixels
-    should be the ground view's dimmed by the air and lit by its in-scattering, as the atmosphere
-    view shows it (140 to 209 of 255 there). Measured: they are the ground view's exactly."""
+    are the ground view's dimmed by the air and lit by its in-scattering, as the atmosphere
+    view shows it (140 to 209 of 255 there). Measured with the aerial-perspective volume alone
+    (it ends 32 km from the camera): they were the ground view's exactly (difference 0)."""
     size = (8, 8)
     position, target = (0.0, 100000.0, 0.0), (0.0, 60000.0, -200000.0)
     final = finite_frame(fast_values(camera_position=position, camera_target=target), size).astype(float)
@@ -424,8 +428,9 @@ def test_the_look_up_tables_are_rebuilt_only_when_what_they_read_changes():
     moved = schema.override(air, {"exposure": 2.0, "camera_position": (-2500.0, 900.0, 300.0)}, "test")
     after_move = ran(runs_after(r, moved))  # the shadow map reruns too: it keys on the camera, not its snapped texel
     assert "aerial_perspective_lut" in after_move and not after_move & {"transmittance_lut", "multiscattering_lut"}
-    # The wind moves the clouds: a new shadow map, and the light shafts' aerial volume that reads it.
-    assert ran(runs_after(r, moved, time=5.0)) == {"cloud_shadow", "aerial_perspective_lut"}
+    # The wind moves the clouds: a new shadow map, and the tables that read it (the light shafts'
+    # aerial volume, the sky's ambient light with its shadowed ground).
+    assert ran(runs_after(r, moved, time=5.0)) == {"cloud_shadow", "aerial_perspective_lut", "sky_ambient_lut"}
 
 
 # ---- the environment's parameters on the command line --------------------------------------------------

@@ -112,5 +112,7 @@ def test_presets_look_like_their_names():
     # Low sun ahead: the sky around the sun is far brighter than the sky behind the camera.
     halo = preset_values("low-sun-halo")
     assert halo["sun_elevation"] < 10 and halo["droplet_diameter"] >= 15
-    image = render(halo, SIZE).astype(float).mean(axis=2)
-    assert image[: SIZE[1] // 2].max() > 250
+    ahead = render(halo, SIZE).astype(float).mean(axis=2)[: SIZE[1] // 2]
+    behind = render(preset_values("low-sun-halo", sun_azimuth=188.0), SIZE).astype(float).mean(axis=2)[: SIZE[1] // 2]
+    # Measured: brightest 251 with the sun ahead, 216 with it behind (99th percentiles 242 and 212).
+    assert ahead.max() > 240 and ahead.max() > behind.max() + 20

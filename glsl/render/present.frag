@@ -70,6 +70,26 @@ vec4 airTo(vec2 uv, float d) {
 #endif
 }
 
+// The air between the camera and the ground at distance t along rd. Within the aerial-perspective
+// volume, its table (with light shafts); beyond it, the whole ray to the ground: its light from the
+// sky-view table (which integrates down to the ground) and its transmittance as the ratio of two
+// upward rays' in the transmittance table (Bruneton 2017), blended over the volume's last fifth.
+vec4 airToGround(vec2 uv, vec3 ro, vec3 rd, float t) {
+    vec4 near = airTo(uv, t);
+#if ATMOSPHERE
+    float far = smoothstep(0.8, 1.0, t / u_aerialPerspectiveDistance);
+    if (far > 0.0) {
+        vec3 g = ro + rd * t;
+        vec3 up = atmosphereTransmittance(altitude(ro), dot(upAt(ro), -rd));
+        vec3 down = atmosphereTransmittance(altitude(g), dot(upAt(g), -rd));
+        vec3 transmittance = clamp(down / max(up, vec3(1e-6)), 0.0, 1.0);
+        vec4 whole = vec4(skyViewRadiance(rd) * sunRadiance(), dot(transmittance, vec3(1.0 / 3.0)));
+        return mix(near, whole, far);
+    }
+#endif
+    return near;
+}
+
 void main() {
     vec2 uv = gl_FragCoord.xy / u_resolution;
     vec4 clouds = cloudsAt(gl_FragCoord.xy);
@@ -80,7 +100,7 @@ void main() {
     // Branches, not selects: a software rasteriser skips a branch that no pixel of its group takes,
     // so the sky's pixels pay nothing for the ground and the ground's nothing for the sky.
     vec4 airGround = vec4(0.0, 0.0, 0.0, 1.0);
-    if (tGround > 0.0) airGround = airTo(uv, tGround);
+    if (tGround > 0.0) airGround = airToGround(uv, ro, rd, tGround);
 #endif
 #if VIEW == VIEW_FINAL
     vec3 behind;
