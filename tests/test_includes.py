@@ -167,7 +167,10 @@ def test_expand_command_prints_the_expanded_source(capsys):
 
     assert main(["shader", "--expand", "render/present.frag"]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("#version 330 core\n#define PHASE_FUNCTION 3\n")
+    from playground import schema
+
+    first = next(iter(schema.defines(schema.defaults())))  # the defines follow the version line, in schema order
+    assert out.startswith(f"#version 330 core\n#define {first} ") and "\n#define PHASE_FUNCTION 3\n" in out
     assert "uniform float u_exposure;" in out  # the generated params.glsl
     assert "vec3 toneMapAces(vec3 x)" in out and "\n#line " in out
 
