@@ -3,8 +3,8 @@
     python3 benchmarks/reload_leaks.py [--reloads 1000] [--alternating 200]
 
 On a copy of glsl/, saves ``common/tone_mapping.glsl`` (included by the present pass)
-``--reloads`` times with a valid edit, then ``--alternating`` times alternately valid
-and broken, rebuilding and rendering a small frame after each save, as the window's
+``--warmup`` times, then ``--reloads`` times with a valid edit, then ``--alternating``
+times alternately valid and broken, rebuilding and rendering a small frame after each save, as the window's
 hot reload does. Prints the live GL objects (by kind), the renderer's per-program
 states and the process's resident memory before, after the valid reloads and at the
 end.
@@ -45,6 +45,9 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--reloads", type=int, default=1000)
     parser.add_argument("--alternating", type=int, default=200)
+    parser.add_argument("--warmup", type=int, default=200,
+                        help="valid reloads before the first figures, so that the allocators' and the "
+                             "driver's one-time growth is not counted (default 200)")
     args = parser.parse_args()
     tmp = Path(tempfile.mkdtemp(prefix="playground-leaks-"))
     try:
@@ -54,18 +57,21 @@ def main() -> int:
         original = tone.read_text()
         renderer = Renderer(context(), glsl_root=root)
         values = schema.override(schema.defaults(), SMALL, "reload_leaks")
-        for _ in range(3):  # compile, bake, and let the allocator settle
-            renderer.render(values, (16, 16))
-        report("start", renderer)
-        for i in range(args.reloads):
-            tone.write_text(original + f"\n// edit {i}\n")
+        def reload(text: str) -> None:
+            tone.write_text(text)
             renderer.programs.refresh()
             renderer.render(values, (16, 16))
+
+        renderer.render(values, (16, 16))
+        report("first frame", renderer)
+        for i in range(args.warmup):
+            reload(original + f"\n// warm-up {i}\n")
+        report(f"after {args.warmup} warm-up reloads", renderer)
+        for i in range(args.reloads):
+            reload(original + f"\n// edit {i}\n")
         report(f"after {args.reloads} reloads", renderer)
         for i in range(args.alternating):
-            tone.write_text(original + ("this is not glsl;\n" if i % 2 else f"\n// edit {-i}\n"))
-            renderer.programs.refresh()
-            renderer.render(values, (16, 16))
+            reload(original + ("this is not glsl;\n" if i % 2 else f"\n// edit {-i}\n"))
         report(f"after {args.alternating} alternating", renderer)
         renderer.release()
     finally:

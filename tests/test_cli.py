@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from playground import GLSL_ROOT, ROOT
+from playground import GLSL_ROOT
 from playground.cli import main
 
 from render_helpers import FAST

@@ -1,6 +1,5 @@
 """#include resolution, #line mapping of compiler errors, and the driver log formats."""
 
-import os
 import textwrap
 from pathlib import Path
 

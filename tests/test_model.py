@@ -8,7 +8,7 @@ from playground import schema
 from playground.noise import NoiseTextures
 from playground.probe import context, evaluate
 
-from render_helpers import FAST, fast_values, render, renderer
+from render_helpers import fast_values, render, renderer
 
 
 def smoothstep(a, b, x):

@@ -27,7 +27,7 @@ def test_the_tests_use_a_temporary_cache(tmp_path_factory):
 
 import time  # noqa: E402
 
-from playground import presets, schema  # noqa: E402
+from playground import presets  # noqa: E402
 from playground.cli import main  # noqa: E402
 from playground.errors import PlaygroundError  # noqa: E402
 from playground.shaders import display_path  # noqa: E402

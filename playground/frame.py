@@ -1,0 +1,147 @@
+"""The frame: the passes of :class:`~playground.pipeline.Renderer`, in order, and what they share.
+
+:func:`default_passes` lists them: the atmosphere's look-up tables and the cloud
+shadow map (cached), the clouds into the temporal window, the window's resolve,
+and the final image. Three passes need more than :class:`~playground.passes.Pass`
+gives: the clouds write into this frame's slot of the window (colour and depth),
+the resolve reads every slot, and the present pass draws into the caller's output.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Mapping
+
+import moderngl
+
+from .passes import Pass, Size
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .pipeline import Renderer
+
+#: Output pixels per clouds-pass pixel, along each side, for each ``render_scale``.
+RENDER_SCALES = {"full": 1, "half": 2, "quarter": 4}
+#: Most frames of the temporal window (``taa_frames``); resolve.frag holds as many slots.
+MAX_TAA_FRAMES = 8
+
+
+@dataclass
+class Slot:
+    """One frame of the temporal window: its clouds target and the camera it saw."""
+
+    texture: moderngl.Texture
+    fbo: moderngl.Framebuffer  # attachments: the slot's texture, the shared depth texture
+    camera: tuple | None = None
+    call: int | None = None  # the render call that wrote it
+
+    def release(self) -> None:
+        self.fbo.release()
+        self.texture.release()
+
+
+@dataclass
+class Frame:
+    """What the passes of one frame share: the values, sizes, uniforms and the textures published so far."""
+
+    values: Mapping[str, Any]
+    size: tuple[int, int]
+    render_size: tuple[int, int]
+    uniforms: dict[str, Any]
+    output: moderngl.Framebuffer
+    #: name -> texture, as published by the resources and the passes run so far
+    textures: dict[str, Any] = field(default_factory=dict)
+    #: name -> version of that texture (cached passes key on it)
+    versions: dict[str, int] = field(default_factory=dict)
+    #: the temporal window: this frame's slot, and per slot whether it is valid and whether it moved
+    slot: Slot | None = None
+    slots: list[Slot] = field(default_factory=list)
+    valid: list[bool] = field(default_factory=list)
+    moved: list[bool] = field(default_factory=list)
+    camera: tuple = ()
+
+
+class CloudsPass(Pass):
+    """The ray march, into this frame's slot of the temporal window (colour and depth)."""
+
+    def output(self, renderer: "Renderer", frame: Frame) -> moderngl.Framebuffer:
+        return frame.slot.fbo
+
+    def publish(self, frame: Frame, fbo: moderngl.Framebuffer) -> None:
+        frame.textures["clouds"], frame.textures["depth"] = fbo.color_attachments
+
+
+class ResolvePass(Pass):
+    """The unified temporal anti-aliasing: the window's frames, reprojected where the camera moved."""
+
+    def extra_defines(self, values: Mapping[str, Any], frame: Frame | None = None) -> dict[str, int]:
+        moved = frame is not None and any(frame.moved)
+        return {"TAA_FRAMES": int(values["taa_frames"]), "REPROJECT": int(moved)}
+
+    def extra_uniforms(self, renderer: "Renderer", frame: Frame, first_unit: int) -> dict[str, Any]:
+        n = len(frame.slots)
+        units = []
+        for i in range(MAX_TAA_FRAMES):
+            (frame.slots[i] if i < n else frame.slot).texture.use(first_unit + i)
+            units.append(first_unit + i)
+        pad = MAX_TAA_FRAMES - n
+        cams = [s.camera or frame.camera for s in frame.slots] + [frame.camera] * pad
+        return {
+            "u_frames": units, "u_current": frame.slots.index(frame.slot),
+            "u_valid": [int(v) for v in frame.valid] + [0] * pad,
+            "u_moved": [int(m) for m in frame.moved] + [0] * pad,
+            "u_anyMoved": any(frame.moved),
+            "u_slotPosition": [c[0] for c in cams],
+            "u_slotTarget": [c[1] for c in cams],
+            "u_slotFov": [float(c[2]) for c in cams],
+        }
+
+
+class PresentPass(Pass):
+    """Into the caller's output: the upsample, the sky, exposure, tone mapping, sRGB."""
+
+    def extra_defines(self, values: Mapping[str, Any], frame: Frame | None = None) -> dict[str, int]:
+        return {"UPSAMPLE": int(RENDER_SCALES[values["render_scale"]] > 1)}
+
+    def output(self, renderer: "Renderer", frame: Frame) -> moderngl.Framebuffer:
+        return frame.output
+
+
+def _atmosphere(values: Mapping[str, Any]) -> bool:
+    return bool(values["atmosphere"])
+
+
+def default_passes() -> list[Pass]:
+    """The frame, in order: the atmosphere's look-up tables (cached), the cloud shadow map, the
+    aerial-perspective volume, clouds, resolve, present."""
+    noise = {"u_baseNoise": "noise.base", "u_detailNoise": "noise.detail", "u_weatherMap": "noise.weather"}
+    transmittance = {"u_transmittanceLut": "transmittance_lut"}
+    scattering = {**transmittance, "u_multiScatteringLut": "multiscattering_lut"}
+    shadow = {"u_cloudShadowMap": "cloud_shadow"}
+    return [
+        # Hillaire's atmosphere (docs/atmosphere.md): each table is rebuilt only when what it reads changes.
+        Pass("transmittance_lut", "atmosphere/transmittance_lut.frag", size=(256, 64), cached=True,
+             enabled=_atmosphere),
+        Pass("multiscattering_lut", "atmosphere/multiscattering_lut.frag", inputs=transmittance, size=(32, 32),
+             cached=True, enabled=_atmosphere),
+        Pass("sky_view_lut", "atmosphere/sky_view_lut.frag", inputs=scattering, size=(192, 108), cached=True,
+             enabled=_atmosphere),
+        # The clouds' Beer shadow map from the sun (docs/environment.md).
+        Pass("cloud_shadow", "shadow/cloud_shadow.frag", inputs=noise, cached=True,
+             size=lambda v: (v["shadow_map_size"],) * 2, enabled=lambda v: v["cloud_shadows"]),
+        # The sky's light on the clouds and the ground, the ground's share under the clouds' shadow.
+        Pass("sky_ambient_lut", "atmosphere/sky_ambient_lut.frag", inputs={**scattering, **shadow}, size=(3, 1), cached=True,
+             enabled=_atmosphere, filter=moderngl.NEAREST),
+        # The air between the camera and what it sees, 32 slices of 32x32 froxels, masked by the shadow map.
+        Pass("aerial_perspective_lut", "atmosphere/aerial_perspective_lut.frag", inputs={**scattering, **shadow},
+             size=(1024, 32), cached=True, enabled=_atmosphere),
+        CloudsPass("clouds", "render/clouds.frag",
+                   inputs={**noise, "u_blueNoiseTexture": "blue_noise", **transmittance, **shadow,
+                           "u_skyAmbientLut": "sky_ambient_lut", "u_aerialPerspectiveLut": "aerial_perspective_lut"},
+                   size=Size.RENDER),
+        ResolvePass("resolve", "render/resolve.frag", inputs={"u_depth": "depth"}, size=Size.RENDER),
+        PresentPass("present", "render/present.frag",
+                    inputs={"u_clouds": "resolve", **shadow, **transmittance,
+                            "u_skyViewLut": "sky_view_lut", "u_skyAmbientLut": "sky_ambient_lut",
+                            "u_aerialPerspectiveLut": "aerial_perspective_lut"},
+                    size=Size.OUTPUT, dtype="f1"),
+    ]
