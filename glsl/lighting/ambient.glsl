@@ -13,12 +13,13 @@
 // the share of t_d beyond the direct beam. In-scattering with a phase function
 // close to isotropic for diffuse light sees the mean of the two hemispheres:
 //
-//   L_above' = L_above t_d(tau_a) + mu_s / pi T_atm (t_d(tau_a) - exp(-tau_s))
+//   L_above' = L_above t_d(tau_a) + mu_s / pi T_atm (t_d(tau_a) - exp(-tau_s)) w(tau_s)
 //   L_below' = L_below t_d(tau_b)
 //   L_ambient = E sky_ambient_tint (L_above' + L_below') / 2
 //
 // (the diffuse light is what the octaves' short march toward the sun misses deep
-// in a deck, and what greys an overcast's base);
+// in a deck, and what greys an overcast's base: w = smoothstep(4, 32, tau_s) keeps it
+// out where the octaves already carry it);
 // without it, a colour graded by ambient_bottom:
 //
 //   L_ambient(h) = ambient_color * ambient_strength * mix(ambient_bottom, 1, h)
@@ -40,6 +41,14 @@ struct Ambient {
     ShadowFrame shadows;  // the cloud shadow map's frame
 };
 
+// The share of the diffuse sunlight that the octaves do not already carry: they follow the
+// light toward the sun for light_march_length and hold the first orders of scattering there,
+// so near a sunlit surface (tau_s up to a few) the diffuse term would count that light twice;
+// deep in a cloud (tau_s of tens) the octaves' light is gone and the diffuse light is all.
+float beyondOctaves(float tauSun) {
+    return smoothstep(4.0, 32.0, tauSun);
+}
+
 Ambient rayAmbient(vec3 p, vec3 sunDir, Sunlight light) {
     vec3 up = normalize(p - vec3(0.0, -u_planetRadius, 0.0));
     return Ambient(max(dot(up, sunDir), 0.0), light.top, shadowFrame());
@@ -51,7 +60,8 @@ vec3 ambientRadiance(Ambient a, vec3 p, float h) {
     vec2 tau = cloudShadowDepths(a.shadows, p);
     float t = cloudDiffuseTransmittance(tau.x * a.mu);
     vec3 e = sunRadiance() * u_skyAmbientTint;
-    vec3 above = skyAboveRadiance() * e * t + a.mu / PI * a.sunTop * max(t - exp(-tau.x), 0.0) * u_skyAmbientTint;
+    vec3 above = skyAboveRadiance() * e * t
+                 + a.mu / PI * a.sunTop * max(t - exp(-tau.x), 0.0) * beyondOctaves(tau.x) * u_skyAmbientTint;
     vec3 below = skyBelowRadiance() * e * cloudDiffuseTransmittance((tau.y - tau.x) * a.mu);
     return 0.5 * (above + below);
 #else
