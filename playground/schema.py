@@ -183,6 +183,8 @@ PARAMS: tuple[Param, ...] = (
     _p("detail_scale", "float", 900.0, "model", "Size of one tile of the detail (Worley FBM) 3D noise.", 50.0, 20000.0, unit="m", log=True),
     _p("erosion", "float", 0.5, "model", "How strongly the detail noise erodes the edges of the base shape.", 0.0, 1.0),
     _p("density_multiplier", "float", 1.0, "model", "Global multiplier of the eroded density.", 0.0, 8.0),
+    _p("coverage_shape", "float", 0.0, "model", "Shape by height: the coverage a cloud needs rises by this times the height fraction, so cumulus close into domes (0: the talk's extruded blobs).", 0.0, 1.0),
+    _p("anvil_bias", "float", 0.0, "model", "Anvils: the coverage of tall clouds spreads above 60 % of the layer (0: no anvils).", 0.0, 1.0),
     _p("wind_speed", "float", 15.0, "model", "Wind speed: the noise and maps drift by wind_speed * time (no change at time 0).", 0.0, 200.0, unit="m/s"),
     _p("wind_direction", "float", 30.0, "model", "Direction the wind blows toward, clockwise from -z (no change at time 0 or wind_speed 0).", 0.0, 360.0, unit="deg"),
     _p("planet_radius", "float", 6360000.0, "model", "Planet radius: the layer is a spherical shell, so the horizon is finite.", 100000.0, 100000000.0, unit="m", log=True),
@@ -219,6 +221,7 @@ PARAMS: tuple[Param, ...] = (
     _p("ms_a", "float", 0.45, "lighting", "Wrenninge's a: optical-depth attenuation per octave.", 0.0, 1.0, requires={"ms_octaves": (2, 3, 4, 5, 6, 7, 8)}),
     _p("ms_b", "float", 0.55, "lighting", "Wrenninge's b: contribution per octave.", 0.0, 1.0, requires={"ms_octaves": (2, 3, 4, 5, 6, 7, 8)}),
     _p("ms_c", "float", 0.5, "lighting", "Wrenninge's c: phase eccentricity attenuation per octave (1: the talk's form).", 0.0, 1.0, requires={"ms_octaves": (2, 3, 4, 5, 6, 7, 8)}),
+    _p("powder", "float", 0.0, "lighting", "Schneider's powder: darkens the sunlight of thin parts (edges, creases between heaps) so heaps read dense (0: off).", 0.0, 1.0),
     # -- Atmosphere: Hillaire's physical sky (EGSR 2020; docs/atmosphere.md) -----------------
     _p("atmosphere", "bool", True, "atmosphere",
        "Physical atmosphere (Hillaire's LUTs) for the sky, aerial perspective and ambient light (off: the gradient sky).",

@@ -17,3 +17,17 @@ float cloudPhase(float cosTheta, float eccentricityScale) {
     return mix(phaseHenyeyGreenstein(cosTheta, p.x * s), phaseDraine(cosTheta, p.y * s, p.z), p.w);
 #endif
 }
+
+// Schneider's "powder" term: thin parts of a cloud (its edges and the creases between its
+// heaps) have gathered little in-scattered light, so a heap reads dense and dark-creased.
+//
+//   powder(rho) = 1 - exp(-2 rho),   sunlight *= mix(1, powder(rho), u_powder)
+//
+// with the sample's density rho as its depth. It scales the sun's octaves only (the ambient
+// light is left alone); at u_powder 0 the octaves pass through unchanged, bit for bit.
+//
+// Reference: A. Schneider, "The Real-time Volumetric Cloudscapes of Horizon Zero Dawn",
+// SIGGRAPH 2015 (Beer's-powder).
+float powdered(float sunOctaves, float rho) {
+    return u_powder > 0.0 ? sunOctaves * mix(1.0, 1.0 - exp(-2.0 * rho), u_powder) : sunOctaves;
+}

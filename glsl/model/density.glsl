@@ -1,6 +1,7 @@
 // Cloud density: the dimensional profile, eroded by noise.
 //
-//   dp      = coverage(x, z) * height_gradient(type(x, z), h)
+//   dp      = shaped(coverage(x, z), h) * height_gradient(type(x, z), h)
+//             (shaped: domes and anvils, model/shape.glsl; identity at their neutral values)
 //   N       = Perlin-Worley base shape, dilated by its Worley FBM octaves (Nubis)
 //   density = saturate(N - (1 - dp))                      (the talk's erosion)
 //   density = saturate(remap(density, e * detail, 1, 0, 1)) * multiplier
@@ -15,15 +16,21 @@
 #include "cloud_type.glsl"
 #include "height_gradient.glsl"
 #include "layer.glsl"
+#include "shape.glsl"
 
 uniform sampler3D u_baseNoise;
 uniform sampler3D u_detailNoise;
 
+// The dimensional profile at height fraction h from the weather map's texel (one fetch for both maps).
+float profileFromWeather(vec4 weather, float h) {
+    float c = shapedCoverage(coverageFromNoise(weather.r, u_coverage), h);
+    return c * heightGradient(cloudTypeFromWeather(weather), h);
+}
+
 float dimensionalProfile(vec3 p) {
     float h = layerFraction(p);
     if (h < 0.0 || h > 1.0) return 0.0;
-    vec4 weather = weatherAt(p.xz);  // one fetch for both maps
-    return coverageFromNoise(weather.r, u_coverage) * heightGradient(cloudTypeFromWeather(weather), h);
+    return profileFromWeather(weatherAt(p.xz), h);
 }
 
 float baseShape(vec3 p) {
@@ -75,7 +82,6 @@ float cheapCloudDensity(vec3 p) {
 // cloudDensity(p) with no early-out: every map and noise is read at every sample
 // (the optimisation ladder's reference, render/march.glsl).
 float referenceDensity(vec3 p) {
-    vec4 weather = weatherAt(p.xz);
-    float dp = coverageFromNoise(weather.r, u_coverage) * heightGradient(cloudTypeFromWeather(weather), layerFraction(p));
+    float dp = profileFromWeather(weatherAt(p.xz), layerFraction(p));
     return erodeByDetail(erodedBase(p, dp), detailErosion(p));
 }

@@ -86,13 +86,13 @@ vec3 inScatteredSource(vec3 p, float rho, float tauSun, float cosTheta, vec3 sun
 #elif VIEW == VIEW_TRANSMITTANCE
     return vec3(sigmaT * rho * beerLambert(tauSun));  // sunlight reaching what is seen
 #elif VIEW == VIEW_SINGLE
-    return u_sigmaS * rho * sun * scatteringOctavesFromPhases(rayPhases, tauSun, 0, 1, abc.x);
+    return u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 0, 1, abc.x), rho);
 #elif VIEW == VIEW_MULTIPLE
-    return u_sigmaS * rho * sun * scatteringOctavesFromPhases(rayPhases, tauSun, 1, u_msOctaves, abc.x);
+    return u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 1, u_msOctaves, abc.x), rho);
 #elif VIEW == VIEW_AMBIENT
     return u_sigmaS * rho * ambientRadiance(rayLight, p, layerFraction(p));
 #else
-    return u_sigmaS * rho * (sun * scatteringOctavesFromPhases(rayPhases, tauSun, 0, u_msOctaves, abc.x)
+    return u_sigmaS * rho * (sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 0, u_msOctaves, abc.x), rho)
                              + ambientRadiance(rayLight, p, layerFraction(p)));
 #endif
 }

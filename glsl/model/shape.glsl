@@ -1,0 +1,30 @@
+// Shape by height: the coverage that admits cloud changes with the height fraction h,
+// so that a column is not its coverage blob pulled upward.
+//
+//   anvil:  c_a = c^e(h),  e(h) = 1 - 0.75 anvil_bias smoothstep(0.6, 0.9, h)
+//           (tall clouds spread at the top: the soft margin of a blob rises toward 1)
+//   domes:  c_h = saturate((c_a - s h^2) / (1 - s h^2)),  s = coverage_shape
+//           (the threshold rises with height: the margin drops out first, the core last)
+//
+// With both at 0 c_h = c, the talk's plain model. A short cloud never reaches h = 0.6,
+// so the anvil acts only on the tall ones.
+//
+// Reference: A. Schneider, "Real-Time Volumetric Cloudscapes", GPU Pro 7 (2016): coverage
+// shaped by height and the anvil bias; three-clouds' sampleWeather (a threshold rising with height).
+
+#include "params.glsl"
+#include "../common/math.glsl"
+
+// The anvil's exponent at height fraction h (1: no spreading).
+float anvilExponent(float h) {
+    return 1.0 - 0.75 * u_anvilBias * smoothstep(0.6, 0.9, h);
+}
+
+// Coverage c (coverageFromNoise) at height fraction h, shaped into domes and anvils.
+float shapedCoverage(float c, float h) {
+    if (u_coverageShape <= 0.0 && u_anvilBias <= 0.0) return c;  // the talk's model, bit for bit
+    h = saturate(h);
+    float spread = u_anvilBias > 0.0 && c > 0.0 ? pow(c, anvilExponent(h)) : c;
+    float threshold = u_coverageShape * h * h;
+    return saturate((spread - threshold) / max(1.0 - threshold, 1e-4));
+}

@@ -1,0 +1,66 @@
+"""Shape terms of the cloud model (domes, anvils) and of its lighting (powder), probed and rendered.
+
+The cross-sections are the area of density > 0 over a fixed x, z grid at one altitude,
+counted on the probed cloudDensity; the references are the same counts at other heights
+or with the term at its neutral value."""
+
+import numpy as np
+import pytest
+
+from playground import schema
+from playground.noise import NoiseTextures
+from playground.probe import context, evaluate
+
+from render_helpers import fast_values
+
+#: A layer of cumulus whose height gradient is flat from 5 % to 95 % of the layer, so that
+#: without shaping nothing but the base noise changes the cross-section with height.
+FLAT_CUMULUS = dict(cloud_type=1.0, type_variation=0.0, cumulus_gradient=(0.0, 0.05, 0.95, 1.0), coverage=0.4)
+
+
+@pytest.fixture(scope="module")
+def noise():
+    tex = NoiseTextures.create(context(), fast_values())
+    yield tex
+    tex.release()
+
+
+def cross_section(noise, values, h, n=120):
+    """The fraction of an n x n grid over one coverage tile where cloudDensity > 0 at height fraction h."""
+    R = values["planet_radius"]
+    altitude = values["cloud_bottom"] + h * (values["cloud_top"] - values["cloud_bottom"])
+    half = values["coverage_scale"] / 2
+    x, z = np.meshgrid(np.linspace(-half, half, n, endpoint=False), np.linspace(-half, half, n, endpoint=False))
+    x, z = x.ravel(), z.ravel()
+    y = np.sqrt((R + altitude) ** 2 - x**2 - z**2) - R  # on the sphere of that altitude
+    uniforms = {**schema.uniforms(values), "u_time": 0.0, "u_detailMean": noise.detail_mean,
+                "u_detailMinimum": noise.detail_minimum}
+    textures = {"u_baseNoise": noise.base, "u_detailNoise": noise.detail, "u_weatherMap": noise.weather}
+    rho = evaluate("cloudDensity(vec3(x, y, z))", includes=["model/density.glsl"], uniforms=uniforms,
+                   textures=textures, x=x, y=y, z=z)
+    return float(np.mean(rho > 0.0))
+
+
+def test_coverage_shape_closes_cumulus_into_domes(noise):
+    shaped = fast_values(**FLAT_CUMULUS, coverage_shape=0.3)
+    plain = fast_values(**FLAT_CUMULUS, coverage_shape=0.0)
+    mid, top = cross_section(noise, shaped, 0.5), cross_section(noise, shaped, 0.9)
+    # Measured: 0.0425 -> 0.0060 (0.14x). Planted bug, the threshold rising downward
+    # (s (1 - h)^2): the top grows, 0.0425 -> 0.0724 (1.7x).
+    assert top < 0.5 * mid, (mid, top)
+    plain_mid, plain_top = cross_section(noise, plain, 0.5), cross_section(noise, plain, 0.9)
+    # Neutral, the base noise alone: measured 0.0700 -> 0.0736 (1.05x). Planted bug, the
+    # shaping applied at coverage_shape 0 too (s replaced by 0.3): 0.0425 -> 0.0060 (0.14x).
+    assert plain_top > 0.9 * plain_mid, (plain_mid, plain_top)
+    assert plain_mid > 0.02  # there is cloud to measure (measured 0.07)
+
+
+def test_anvil_bias_spreads_the_top_of_tall_clouds(noise):
+    anvil = fast_values(**FLAT_CUMULUS, coverage_shape=0.3, anvil_bias=1.0)
+    two_thirds, top = cross_section(noise, anvil, 2 / 3), cross_section(noise, anvil, 0.9)
+    # Measured: 0.0502 at two-thirds, 0.300 near the top (6x). Planted bug, the exponent
+    # above 1 (1 + 0.75 b ramp): 0.0167 -> 0.0, narrower.
+    assert top > 2.0 * two_thirds, (two_thirds, top)
+    domes = fast_values(**FLAT_CUMULUS, coverage_shape=0.3, anvil_bias=0.0)
+    # Without the anvil the same clouds narrow (measured 0.0298 -> 0.0060).
+    assert cross_section(noise, domes, 0.9) < cross_section(noise, domes, 2 / 3)
