@@ -64,3 +64,62 @@ def test_anvil_bias_spreads_the_top_of_tall_clouds(noise):
     domes = fast_values(**FLAT_CUMULUS, coverage_shape=0.3, anvil_bias=0.0)
     # Without the anvil the same clouds narrow (measured 0.0298 -> 0.0060).
     assert cross_section(noise, domes, 0.9) < cross_section(noise, domes, 2 / 3)
+
+
+def without_powder(tmp_path):
+    """A copy of the shader library whose march calls no powder term: the image before it."""
+    import re
+    import shutil
+
+    from playground import GLSL_ROOT
+
+    root = tmp_path / "glsl"
+    shutil.copytree(GLSL_ROOT, root)
+    frag = root / "render/clouds.frag"
+    text, count = re.subn(r"powdered\((scatteringOctavesFromPhases\([^()]*\)), rho\)", r"\1", frag.read_text())
+    assert count == 3  # the final, single and multiple views
+    frag.write_text(text)
+    return root
+
+
+@pytest.mark.parametrize("view", ["final", "single", "multiple"])
+def test_powder_zero_leaves_the_image_bit_identical(tmp_path, view):
+    from playground.pipeline import Renderer
+    from render_helpers import renderer
+
+    values = fast_values(powder=0.0, view=view, coverage=0.6)
+    plain = Renderer(context(), glsl_root=without_powder(tmp_path))
+    try:
+        plain.render(values, (48, 27))
+        want = plain.read_float("clouds")
+    finally:
+        plain.release()
+    r = renderer()
+    r.render(values, (48, 27))
+    got = r.read_float("clouds")
+    assert np.any(want[..., :3] > 0)  # there is sunlit cloud in the frame
+    # Bit for bit. Planted bug, powdered() without its u_powder > 0 guard (mix(1, P, 0) * x):
+    # still identical on llvmpipe, so the guard is belt and braces; planted bug, the
+    # factor's 1 replaced by 0.999 and applied always: 1806 of 5184 values differ.
+    np.testing.assert_array_equal(got, want)
+
+
+def test_powder_darkens_thin_cloud_by_schneiders_factor():
+    rho = np.linspace(0.0, 2.0, 41)
+    for amount in (0.0, 0.4, 1.0):
+        got = evaluate("powdered(3.0, rho)", includes=["lighting/cloud_phase.glsl"], rho=rho,
+                       uniforms={"u_powder": amount})
+        want = 3.0 * ((1 - amount) + amount * (1 - np.exp(-2 * rho)))
+        # exp's float error only; planted bug, exp(-rho): 0.30 off.
+        np.testing.assert_allclose(got, want, atol=1e-5)
+
+
+def test_powder_leaves_the_ambient_light_alone():
+    from render_helpers import render
+
+    ambient = [render(fast_values(powder=p, view="ambient", coverage=0.6)) for p in (0.0, 1.0)]
+    single = [render(fast_values(powder=p, view="single", coverage=0.6)) for p in (0.0, 1.0)]
+    np.testing.assert_array_equal(ambient[0], ambient[1])
+    # The sun's light falls: measured mean 8-bit grey 9.90 -> 2.03 at powder 1 (with the
+    # ambient view unchanged, bit for bit, above).
+    assert single[1].mean() < single[0].mean() - 1.0, (single[0].mean(), single[1].mean())
