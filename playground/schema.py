@@ -183,7 +183,7 @@ PARAMS: tuple[Param, ...] = (
     _p("detail_scale", "float", 900.0, "model", "Size of one tile of the detail (Worley FBM) 3D noise.", 50.0, 20000.0, unit="m", log=True),
     _p("erosion", "float", 0.5, "model", "How strongly the detail noise erodes the edges of the base shape.", 0.0, 1.0),
     _p("density_multiplier", "float", 1.0, "model", "Global multiplier of the eroded density.", 0.0, 8.0),
-    _p("coverage_shape", "float", 0.0, "model", "Shape by height: the coverage a cloud needs rises by this times the height fraction, so cumulus close into domes (0: the talk's extruded blobs).", 0.0, 1.0),
+    _p("coverage_shape", "float", 0.0, "model", "Shape by height: the coverage a cloud needs rises by this times the squared height fraction, so cumulus close into domes (0: the talk's extruded blobs).", 0.0, 1.0),
     _p("anvil_bias", "float", 0.0, "model", "Anvils: the coverage of tall clouds spreads above 60 % of the layer (0: no anvils).", 0.0, 1.0),
     _p("wind_speed", "float", 15.0, "model", "Wind speed: the noise and maps drift by wind_speed * time (no change at time 0).", 0.0, 200.0, unit="m/s"),
     _p("wind_direction", "float", 30.0, "model", "Direction the wind blows toward, clockwise from -z (no change at time 0 or wind_speed 0).", 0.0, 360.0, unit="deg"),
