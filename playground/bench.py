@@ -262,12 +262,12 @@ def run_bench(args) -> int:
     """``playground bench``: print the ladder's table; write the JSON and each rung's image."""
     from tqdm import tqdm
 
-    from .cli import _size, values_from_args
+    from .options import parse_size, values_from_args
     from .gl import headless_context
     from .pipeline import save_png
 
     values = values_from_args(args)
-    size = _size(args.size)
+    size = parse_size(args.size)
     frames = int(args.frames)
     if frames < 1:
         raise PlaygroundError(f"--frames {frames}: at least 1 timed frame per rung")

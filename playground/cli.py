@@ -24,45 +24,7 @@ from pathlib import Path
 from . import GLSL_ROOT, presets, schema
 from .errors import PlaygroundError
 from .files import remove_stale_temporaries
-
-DEFAULT_SIZE = (640, 360)
-
-
-def _size(text: str) -> tuple[int, int]:
-    try:
-        w, h = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise PlaygroundError(f"--size {text}: expected WIDTHxHEIGHT, e.g. 640x360") from None
-    if not (1 <= w <= 16384 and 1 <= h <= 16384):
-        raise PlaygroundError(f"--size {text}: width and height must be 1 to 16384")
-    return w, h
-
-
-#: the range of --time and of --timeout, in seconds
-TIME_RANGE = (0.0, 1e6)
-TIMEOUT_RANGE = (0.1, 1e6)
-
-
-def _seconds(flag: str, text: str, bounds: tuple[float, float]) -> float:
-    """A float flag's value in seconds; NaN, infinities and values outside ``bounds`` are refused."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise PlaygroundError(f"{flag} {schema.clip(text)}: expected a number of seconds") from None
-    lo, hi = bounds
-    if not lo <= value <= hi:  # false for NaN too
-        raise PlaygroundError(f"{flag} {schema.clip(text)}: expected {lo:g} to {hi:g} seconds")
-    return value
-
-
-def values_from_args(args: argparse.Namespace) -> dict:
-    """Preset, then ``--view``, then every ``--set``, all checked against the schema."""
-    values = presets.values_for(args.preset)
-    if getattr(args, "view", None) is not None:
-        values = schema.override(values, {"view": args.view}, "--view")
-    assignments = [item for group in (args.set or []) for item in group]
-    return schema.override(values, schema.parse_assignments(assignments), "--set")
-
+from .options import DEFAULT_SIZE, TIME_RANGE, TIMEOUT_RANGE, parse_seconds as _seconds, parse_size as _size, values_from_args
 
 def _add_scene_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--preset", metavar="NAME|FILE", help=f"a preset name from presets/ or a .toml file (default: {presets.DEFAULT_PRESET})")

@@ -453,7 +453,7 @@ def main(argv: list[str] | None = None) -> int:
     picture) and ``--measure-reload`` times hot reload on this machine (:mod:`playground.bench_reload`)."""
     import argparse
 
-    from .cli import _size
+    from .options import parse_size as _size
 
     parser = argparse.ArgumentParser(prog="python -m playground.window", description=main.__doc__)
     parser.add_argument("--preset", metavar="NAME|FILE")
