@@ -1,7 +1,9 @@
 """The frame pipeline: an ordered list of passes (:mod:`playground.passes`).
 
 One :class:`Renderer` serves the window, the headless render, the benchmark and
-the tests. The default frame (:func:`default_passes`) is:
+the tests. The default frame (:func:`playground.frame.default_passes`) is the
+atmosphere's look-up tables and the cloud shadow map (``docs/environment.md``),
+then:
 
 ``clouds``
     the ray march (``glsl/render/clouds.frag``) at the render resolution (the
@@ -250,9 +252,6 @@ class Renderer:
             self._depth = None
 
     # -- programs ---------------------------------------------------------------------------------
-    def _fragment(self, name: str) -> Path:
-        return self.glsl_root / self.pass_named(name).fragment
-
     def program(self, name: str, values: Mapping[str, Any], extra: Mapping[str, int] | None = None) -> moderngl.Program:
         """The linked program of the named pass for these values' define set (compiled once, then cached).
 
