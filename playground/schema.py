@@ -393,12 +393,18 @@ def uniforms(values: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def defines(values: Mapping[str, Any]) -> dict[str, int]:
-    """GLSL define name -> value, for every define parameter."""
+    """GLSL define name -> value, for every define parameter, and the derived switches.
+
+    ``SHAPED_COVERAGE`` is 1 when a shape-by-height term is on (``coverage_shape`` or
+    ``anvil_bias`` above 0): compiled out at their neutral values, since a software
+    rasteriser paid 15 % of the frame for the terms behind a uniform test.
+    """
     out = {}
     for p in PARAMS:
         if p.kind == "define":
             v = values[p.name]
             out[p.glsl_name] = p.choices.index(v) if p.type == "choice" else int(v)
+    out["SHAPED_COVERAGE"] = int(values["coverage_shape"] > 0.0 or values["anvil_bias"] > 0.0)
     return out
 
 

@@ -37,7 +37,7 @@ def cross_section(noise, values, h, n=120):
                 "u_detailMinimum": noise.detail_minimum}
     textures = {"u_baseNoise": noise.base, "u_detailNoise": noise.detail, "u_weatherMap": noise.weather}
     rho = evaluate("cloudDensity(vec3(x, y, z))", includes=["model/density.glsl"], uniforms=uniforms,
-                   textures=textures, x=x, y=y, z=z)
+                   textures=textures, defines=schema.defines(values), x=x, y=y, z=z)
     return float(np.mean(rho > 0.0))
 
 

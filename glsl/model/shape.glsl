@@ -21,10 +21,15 @@ float anvilExponent(float h) {
 }
 
 // Coverage c (coverageFromNoise) at height fraction h, shaped into domes and anvils.
+// SHAPED_COVERAGE (schema.defines): 1 when either term is above 0; at 0 the terms are compiled
+// out, the talk's model bit for bit (behind a uniform test llvmpipe paid 15 % of the frame).
 float shapedCoverage(float c, float h) {
-    if (u_coverageShape <= 0.0 && u_anvilBias <= 0.0) return c;  // the talk's model, bit for bit
+#if SHAPED_COVERAGE
     h = saturate(h);
     float spread = u_anvilBias > 0.0 && c > 0.0 ? pow(c, anvilExponent(h)) : c;
     float threshold = u_coverageShape * h * h;
     return saturate((spread - threshold) / max(1.0 - threshold, 1e-4));
+#else
+    return c;
+#endif
 }
