@@ -258,7 +258,9 @@ class Renderer:
         ``extra``: the pass's own defines (default: those it gives for ``values``).
         """
         p = self.pass_named(name)
-        extra = p.extra_defines(values) if extra is None else extra
+        return self._program_of(p, values, p.extra_defines(values) if extra is None else extra)
+
+    def _program_of(self, p: Pass, values: Mapping[str, Any], extra: Mapping[str, int]) -> moderngl.Program:
         return self.programs.get(self.glsl_root / VERTEX, self.glsl_root / p.fragment,
                                  {**schema.defines(values), **extra})
 
@@ -435,8 +437,7 @@ class Renderer:
                               f"{p.name!r} does not bind (add it to the pass's inputs)")
 
     def _run(self, p: Pass, frame: Frame) -> moderngl.Program:
-        program = self.programs.get(self.glsl_root / VERTEX, self.glsl_root / p.fragment,
-                                    {**schema.defines(frame.values), **p.extra_defines(frame.values, frame)})
+        program = self._program_of(p, frame.values, p.extra_defines(frame.values, frame))
         fbo = p.output(self, frame)
         if p.cached:
             state = self._states.get(program)

@@ -3,13 +3,12 @@
 // the upper at the ground, each as the isotropic radiance that gives it
 // (E_hemisphere / pi), per unit sun illuminance E (lighting/ambient.glsl carries
 // them through the clouds).
+//
 // The 3x1 LUT (sky_ambient_lut.frag) holds L_above at texel 0, L_below at texel 1, and the
 // upper hemisphere's at the ground at texel 2.
 //
 // Reference: S. Hillaire, "A Scalable and Production Ready Sky and Atmosphere
-// Rendering Technique", EGSR 2020, section 5.6 (sky irradiance from the LUTs);
-// A. Schneider, "The Real-time Volumetric Cloudscapes of Horizon Zero Dawn",
-// SIGGRAPH 2015 (height-graded ambient).
+// Rendering Technique", EGSR 2020, section 5.6 (sky irradiance from the LUTs).
 
 uniform sampler2D u_skyAmbientLut;
 
