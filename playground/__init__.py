@@ -11,8 +11,19 @@ from pathlib import Path
 
 __version__ = "0.1.0"
 
-#: The project root: ``glsl/`` and ``presets/`` live beside the package.
-ROOT = Path(__file__).resolve().parent.parent
+_PACKAGE = Path(__file__).resolve().parent
+#: The project root of a source checkout (or an editable install): ``glsl/`` and ``presets/``
+#: live beside the package there.
+ROOT = _PACKAGE.parent
+
+
+def _data(name: str) -> Path:
+    """The folder ``name`` inside the package (an installed wheel carries it there, see
+    pyproject.toml), else beside it (a source checkout, an editable install)."""
+    inside = _PACKAGE / name
+    return inside if inside.is_dir() else ROOT / name
+
+
 #: The shader library; $CLOUD_PLAYGROUND_GLSL points it at a copy to experiment on.
-GLSL_ROOT = Path(os.environ.get("CLOUD_PLAYGROUND_GLSL") or ROOT / "glsl").resolve()
-PRESETS_ROOT = ROOT / "presets"
+GLSL_ROOT = Path(os.environ.get("CLOUD_PLAYGROUND_GLSL") or _data("glsl")).resolve()
+PRESETS_ROOT = _data("presets")
