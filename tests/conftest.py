@@ -17,6 +17,11 @@ import pytest
 
 from playground.probe import context, evaluate
 
+# pytester runs pytest inside a test (the plugin's tests); the project's own suite runs with the
+# plugin loaded, as it is wherever the package is installed, so that its fixtures and hooks are
+# shown to leave this suite's alone (the entry point has the module's name: one plugin either way).
+pytest_plugins = ["pytester", "playground.pytest_plugin"]
+
 
 @pytest.fixture(scope="session", autouse=True)
 def temporary_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
