@@ -113,6 +113,8 @@ def test_example_passes_fails_on_a_changed_function_and_passes_after_update(inst
     golden = _png(EXAMPLE / "goldens" / "slab.png")
     # The two pictures are what they say: the edited function's image (numpy's, to a level of
     # rounding), and |actual - golden| (the most over the channels) scaled so that its largest is 255.
+    # Margins: the actual is within 0 levels of numpy's edited picture and 102 from the unedited one;
+    # planted unscaled difference image (d as it is): off by up to 153 levels, the test failed.
     assert np.abs(actual - _slab_picture(np.array([0.60, 0.85, 1.00]))).max() <= 1
     d = np.abs(actual - golden).max(axis=2)
     np.testing.assert_array_equal(diff, np.rint(d * 255.0 / d.max()))
@@ -126,7 +128,8 @@ def test_example_passes_fails_on_a_changed_function_and_passes_after_update(inst
 
 
 def test_the_committed_golden_is_the_example_function(tmp_path):
-    # The golden in the repo against numpy's picture of the unedited slabTint: within one level of rounding.
+    # The golden in the repo against numpy's picture of the unedited slabTint: within one level of
+    # rounding (measured 0; numpy's picture with the edited, bluer sun is 102 levels away).
     golden = _png(EXAMPLE / "goldens" / "slab.png")
     assert golden.shape == (SIDE, SIDE, 3)
     assert np.abs(golden - _slab_picture(np.array([1.00, 0.85, 0.60]))).max() <= 1
