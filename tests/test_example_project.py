@@ -4,7 +4,7 @@ environment, pytest started in a copy of the example's own folder.
 The virtual environment sees the system's site-packages (moderngl, numpy, pytest: nothing of
 this project's is built there) and gets the package itself by ``pip install``, which builds
 it from a copy of this checkout. It needs what any ``pip install`` of the project needs: the
-build backend (setuptools, from the package index or pip's cache). About 20 s in all.
+build backend (setuptools, from the package index or pip's cache). 20 to 40 s in all.
 """
 
 from __future__ import annotations
