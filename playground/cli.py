@@ -2,7 +2,8 @@
 
 ``playground``               the live window where there is a display; a headless render where there is none
 ``playground run``           the live window (GLFW + Dear ImGui)
-``playground render``        one frame, headless, to a PNG
+``playground render``        one frame, headless, to a PNG; with ``--frames``, an animation
+                             (numbered PNGs, PNGs on standard output, or a video: playground/sequence.py)
 ``playground bench``         the optimisation ladder, timed
 ``playground presets``       the presets, one line each
 ``playground params``        every parameter of the schema
@@ -40,7 +41,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--preset", metavar="NAME|FILE")
     run.add_argument("--size", default="1280x720", help="window size WxH (default 1280x720)")
 
-    render = sub.add_parser("render", help="render one frame headless to a PNG")
+    render = sub.add_parser("render", help="render one frame headless to a PNG, or an animation (--frames)")
     _add_scene_options(render)
     render.add_argument("--size", default="x".join(map(str, DEFAULT_SIZE)), help="output size WxH (default 640x360)")
     render.add_argument("--time", default="0", help="seconds of wind animation, 0 to 1e6 seconds (default 0)")
@@ -48,7 +49,16 @@ def build_parser() -> argparse.ArgumentParser:
                         help="stop with exit code 2 if the render takes longer than this, 0.1 to 1e6 seconds "
                              "(default: no limit)")
     render.add_argument("--view", help=f"the final image or one term alone: {', '.join(schema.VIEWS)}")
-    render.add_argument("--out", default="out/render.png", help="output PNG (default out/render.png; folders are created)")
+    render.add_argument("--out", help="output PNG (default out/render.png; folders are created); with --frames, "
+                                      "numbered PNGs (DIR/frame_%%04d.png, the default out/frames/frame_%%04d.png), "
+                                      "- for PNGs on standard output, or a video (.mp4, .webm, .gif)")
+    render.add_argument("--frames", metavar="START:STOP[:STEP]",
+                        help="render frames START to STOP-1 (as Python's range) of the wind's animation, "
+                             "frame i at --time + i / --fps")
+    render.add_argument("--fps", default="30", help="frames per second of the animation (default 30)")
+    render.add_argument("--animate", action="append", metavar="NAME=FROM:TO",
+                        help="move a number or vector parameter linearly over the frames (repeatable; "
+                             "a vector's ends as x,y,z)")
 
     bench = sub.add_parser("bench", help="time each rung of the optimisation ladder")
     _add_scene_options(bench)
@@ -71,9 +81,16 @@ def cmd_render(args) -> int:
     from .gl import headless_context
     from .pipeline import Renderer, save_png
 
+    from .sequence import needs_frames, render_sequence
+
+    if args.frames is not None:
+        return render_sequence(args)
+    refusal = needs_frames(args)
+    if refusal:
+        raise PlaygroundError(refusal)
     values = values_from_args(args)
     size, time = _size(args.size), _seconds("--time", args.time, TIME_RANGE)
-    out = Path(args.out)
+    out = Path(args.out or "out/render.png")
     if out.suffix.lower() != ".png":
         raise PlaygroundError(f"--out {out}: the output must be a .png file")
     with headless_context(args.backend) as ctx:

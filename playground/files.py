@@ -33,30 +33,49 @@ def _umask() -> int:
     return mask
 
 
-def atomic_write(path: str | Path, data: bytes, *, what: str | None = None) -> Path:
-    """Write ``data`` to ``path`` atomically, creating missing folders.
+def temporary_beside(path: str | Path, what: str | None = None) -> tuple[int, Path]:
+    """An open file descriptor and the path of a new temporary beside ``path`` (folders created),
+    named as :func:`remove_stale_temporaries` knows it; :func:`commit` renames it over ``path``.
 
     ``what`` prefixes the one-line error (for example ``--out``); it defaults to the path.
     """
     path = Path(path)
-    label = what or str(path)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=_temp_prefix(path), suffix=_TEMP_SUFFIX)
     except OSError as exc:
-        raise PlaygroundError(f"{label}: cannot write there ({exc.strerror})") from None
+        raise PlaygroundError(f"{what or path}: cannot write there ({exc.strerror})") from None
+    return fd, Path(tmp)
+
+
+def commit(tmp: Path, path: str | Path, what: str | None = None) -> Path:
+    """Rename the finished temporary ``tmp`` over ``path``; on failure remove it."""
+    path = Path(path)
     try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
         # mkstemp makes the file 0600; give it the mode a plain open() would have.
         os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
     except OSError as exc:
         Path(tmp).unlink(missing_ok=True)
-        raise PlaygroundError(f"{label}: cannot write there ({exc.strerror})") from None
+        raise PlaygroundError(f"{what or path}: cannot write there ({exc.strerror})") from None
     return path
+
+
+def atomic_write(path: str | Path, data: bytes, *, what: str | None = None) -> Path:
+    """Write ``data`` to ``path`` atomically, creating missing folders.
+
+    ``what`` prefixes the one-line error (for example ``--out``); it defaults to the path.
+    """
+    fd, tmp = temporary_beside(path, what)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise PlaygroundError(f"{what or path}: cannot write there ({exc.strerror})") from None
+    return commit(tmp, path, what)
 
 
 def remove_stale_temporaries(folder: str | Path, max_age_s: float = 60.0) -> list[Path]:

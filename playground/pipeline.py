@@ -568,15 +568,20 @@ class _NullTimer:
 _NoTimer = _NullTimer()
 
 
-def save_png(image: np.ndarray, path: str | Path) -> Path:
-    """Write an image as PNG atomically, creating missing folders."""
+def png_bytes(image: np.ndarray) -> bytes:
+    """An (h, w, 3) uint8 image encoded as one PNG file's bytes."""
     import io
 
     from PIL import Image
 
+    buffer = io.BytesIO()
+    Image.fromarray(image).save(buffer, format="PNG")
+    return buffer.getvalue()
+
+
+def save_png(image: np.ndarray, path: str | Path) -> Path:
+    """Write an image as PNG atomically, creating missing folders."""
     path = Path(path)
     if path.suffix.lower() != ".png":
         raise PlaygroundError(f"--out {path}: the output must be a .png file")
-    buffer = io.BytesIO()
-    Image.fromarray(image).save(buffer, format="PNG")
-    return atomic_write(path, buffer.getvalue(), what=f"--out {path}")
+    return atomic_write(path, png_bytes(image), what=f"--out {path}")
