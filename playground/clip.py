@@ -169,8 +169,9 @@ class FfmpegVideo:
         fd, self.tmp = temporary_beside(path, what)
         os.close(fd)
         # macro_block_size=1: keep the size as it is (the default scales it up to a multiple of 16).
+        # Quality 8 of 10: a tenth of the error of the default 5 at 1.5 times the bytes.
         self.writer = ffmpeg.write_frames(str(self.tmp), self.size, fps=fps, codec=codec, macro_block_size=1,
-                                          pix_fmt_out="yuv420p", output_params=["-f", muxer],
+                                          quality=8, pix_fmt_out="yuv420p", output_params=["-f", muxer],
                                           ffmpeg_log_level="error")
         try:
             self.writer.send(None)  # starts ffmpeg

@@ -3,8 +3,7 @@
 Frame ``i`` (i = A, A + STEP, ... below B, as Python's ``range``) is the scene at
 ``time = --time + i / F``: the wind (``glsl/model/wind.glsl``) drifts the maps and noises by
 ``wind_speed * time``, so frames 30:60 carry on where 0:30 stopped. ``--animate NAME=FROM:TO``
-(repeatable) moves a number or a vector linearly, FROM at the first frame rendered and TO at
-the last. The frames go to a :mod:`playground.clip` sink: numbered PNG files, PNG files on
+(repeatable) moves a number or a vector linearly, FROM at frame START and TO at frame STOP - 1. The frames go to a :mod:`playground.clip` sink: numbered PNG files, PNG files on
 standard output (``-``), or a video.
 
 The temporal window: each frame is rendered converged, a whole window of ``taa_frames`` frames
@@ -100,9 +99,12 @@ def parse_animations(items: Sequence[str], where: str = "--animate") -> list[Ani
     return animations
 
 
-def frame_values(values: Mapping[str, Any], animations: Sequence[Animation], count: int,
+def frame_values(values: Mapping[str, Any], animations: Sequence[Animation], numbers: range,
                  where: str = "--animate") -> Iterator[dict]:
     """Each frame's values, made as the frames are rendered (a long range never sits in memory).
+
+    Frame i is ``(i - START) / (STOP - 1 - START)`` of the way from FROM to TO: a function of the
+    frame's number, as its time is, so that a STEP renders the very frames the whole range has.
 
     Both ends are checked against the schema and its constraints here, before any frame, so
     that bad input writes nothing. The frames between need no check beyond the one each gets:
@@ -111,7 +113,8 @@ def frame_values(values: Mapping[str, Any], animations: Sequence[Animation], cou
     """
     at = lambda fraction: schema.override(values, {a.param.name: a.at(fraction) for a in animations}, where)  # noqa: E731
     at(0.0), at(1.0)
-    return (at(j / (count - 1) if count > 1 else 0.0) for j in range(count))
+    span = max(numbers.stop - 1 - numbers.start, 1)
+    return (at((i - numbers.start) / span) for i in numbers)
 
 
 def frame_times(base: float, numbers: range, fps: float) -> list[float]:
@@ -135,7 +138,7 @@ def render_sequence(args: argparse.Namespace) -> int:
     size = parse_size(args.size)
     times = frame_times(parse_seconds("--time", args.time, TIME_RANGE), numbers, fps)
     base = values_from_args(args)
-    values = frame_values(base, parse_animations(args.animate or []), len(numbers))
+    values = frame_values(base, parse_animations(args.animate or []), numbers)
     out = args.out or DEFAULT_PATTERN
     # A video plays at the wind's own speed: with a STEP, F / STEP of its frames per second.
     sink = open_sink(out, fps / numbers.step, size)
