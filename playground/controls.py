@@ -68,7 +68,7 @@ class InputControls:
         up = key(glfw.KEY_E) - key(glfw.KEY_Q)
         if forward or side or up:
             camera.fly(forward, side, up, dt * fast)
-        pressed = {k for k in (glfw.KEY_SPACE, glfw.KEY_TAB, glfw.KEY_F12, glfw.KEY_F5) if key(k)}
+        pressed = {k for k in (glfw.KEY_SPACE, glfw.KEY_TAB, glfw.KEY_F12, glfw.KEY_F9, glfw.KEY_F5) if key(k)}
         for k in pressed - self._keys_down:
             if k == glfw.KEY_SPACE:
                 app.playing = not app.playing
@@ -76,6 +76,8 @@ class InputControls:
                 app.show_panel = not app.show_panel
             elif k == glfw.KEY_F12:
                 app.screenshots.request(None, panel=fast == 1.0)  # Shift+F12: without the panel
+            elif k == glfw.KEY_F9:
+                app.recording.toggle(panel=fast == 1.0)  # Shift+F9: the clouds without the panel
             elif k == glfw.KEY_F5:
                 app.force_slow_programs()
         self._keys_down = pressed

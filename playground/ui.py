@@ -212,6 +212,7 @@ class Panel:
         self.save_description = ""
         self.screenshot_path = ""
         self.screenshot_panel = True
+        self.clip_path = ""
         self._pending_save: Path | None = None
         self._phase_key: tuple | None = None
         self._phase: tuple | None = None
@@ -449,7 +450,7 @@ class Panel:
         from imgui_bundle import imgui
 
         app = self.app
-        if not imgui.collapsing_header("Screenshot"):
+        if not imgui.collapsing_header("Screenshot and clip"):
             return
         imgui.push_item_width(-110)
         _, self.screenshot_path = imgui.input_text_with_hint("##shot", "out/screenshot-<time>.png", self.screenshot_path)
@@ -458,6 +459,15 @@ class Panel:
         _, self.screenshot_panel = imgui.checkbox("panel", self.screenshot_panel)
         if imgui.button("Save PNG (F12)"):
             app.screenshots.request(self.screenshot_path.strip() or None, panel=self.screenshot_panel)
+        imgui.push_item_width(-110)
+        _, self.clip_path = imgui.input_text_with_hint("##clip", "out/recordings/<time>.mp4", self.clip_path)
+        imgui.pop_item_width()
+        imgui.same_line()
+        recording = app.recording
+        if imgui.button("Stop (F9)" if recording.active else "Record (F9)"):
+            recording.toggle(self.clip_path.strip() or None, panel=self.screenshot_panel)
+        if recording.active:
+            imgui.text(f"recording: {recording.frames} frames")
 
     def _draw_messages(self) -> None:
         from imgui_bundle import imgui

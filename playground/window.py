@@ -17,7 +17,7 @@ compiles it like any edited file.
 The window's other jobs live beside it: the camera and sun moves
 (:mod:`playground.camera`), mouse and keys (:mod:`playground.controls`), the
 open preset (:mod:`playground.session`), screenshots and frame times
-(:mod:`playground.capture`).
+(:mod:`playground.capture`), clips recorded (:mod:`playground.recording`).
 
 Faults never stop the window: a shader that does not compile keeps the last
 good program running and shows an overlay with the mapped file, line and
@@ -51,6 +51,7 @@ from .controls import InputControls
 from .errors import PlaygroundError
 from .files import remove_stale_temporaries
 from .pipeline import Renderer
+from .recording import Recording
 from .session import PresetSession
 from .shaders import ShaderError
 from .watch import Settler
@@ -127,6 +128,7 @@ class App:
         self._settler = settler or Settler()
         self.session = PresetSession(self, self._settler)
         self.screenshots = Screenshots(self.message)
+        self.recording = Recording(self.message)
         self.camera = CameraControl(lambda: self.values, self.set_params, self.window_size)
         self.controls = InputControls(self)
         self._good_defines: dict[str, Any] | None = None
@@ -200,6 +202,7 @@ class App:
         if self._closed:
             return
         self._closed = True
+        self.recording.stop()
         glfw.make_context_current(self.window)
         imgui.set_current_context(self._imgui)
         implot.set_current_context(self._implot)
@@ -397,7 +400,7 @@ class App:
 
         self._render_scene(size)
         self._present(size)
-        want_scene = self.capture or self.screenshots.want_scene
+        want_scene = self.capture or self.screenshots.want_scene or self.recording.want_scene
         scene = self.read_scene() if want_scene else None
 
         lines = self.overlay_lines()
@@ -406,12 +409,13 @@ class App:
         imgui.render()
         imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
 
-        want_shown = self.capture or self.screenshots.want_shown
+        want_shown = self.capture or self.screenshots.want_shown or self.recording.want_shown
         shown = self.read_screen() if want_shown else None
         if self.capture:
             self.last_scene, self.last_frame = scene, shown
         if self.screenshots:
             self.screenshots.save(scene, shown)
+        self.recording.add(scene, shown)
         glfw.swap_buffers(self.window)
 
         if self.reload_log and "drawn" not in self.reload_log[-1]:
