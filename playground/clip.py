@@ -205,7 +205,9 @@ class FfmpegVideo:
 
 class Gif:
     """An animated GIF through Pillow, looping; written whole on :meth:`close` (GIF keeps one
-    palette per frame, which Pillow chooses from the frame, so frames wait in memory until then)."""
+    palette per frame, which Pillow chooses from the frame, so frames wait in memory until then).
+    Pillow merges a frame identical to the one before into it, a longer frame: a still stretch
+    reads back as fewer frames, at the same times."""
 
     def __init__(self, path: Path, fps: float, what: str) -> None:
         self.path, self.what, self.frames = path, what, []
