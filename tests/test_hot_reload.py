@@ -395,5 +395,7 @@ def test_a_define_change_compiles_through_the_same_path(live, shaders):
     assert same_image(app.last_scene, reinhard)  # ...while the last good define set keeps drawing
 
     tone.write_text(tone.read_text().replace(BROKEN, ""))  # the fix reaches that define set too
-    step_until(app, lambda: not app.overlay_lines(), 1.0)
+    # Two define sets recompile here (the one shown and the one kept), so this deadline is a
+    # looser 3 s: it is a deadline for the reload to happen, not a latency measurement.
+    step_until(app, lambda: not app.overlay_lines(), 3.0)
     assert not same_image(app.last_scene, reinhard, tol=3.0)
