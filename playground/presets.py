@@ -71,18 +71,18 @@ def resolve(ref: str | Path) -> Path:
     raise PlaygroundError(f"--preset {ref}: unknown preset{hint}; choose one of {', '.join(names)} or give a .toml file")
 
 
-def read(ref: str | Path, *, strict: bool = True) -> Preset:
-    """Parse and check a preset file.
+def read_table(path: Path, what: str = "preset", holds: str = "a description and a [params] table") -> dict[str, Any]:
+    """A TOML file's top-level table, with its size, encoding and syntax checked.
 
-    With ``strict`` an unknown parameter is an error; otherwise it is listed in
-    :attr:`Preset.unknown` and the known values are kept.
+    Shared by presets and the tour's chapters (:mod:`playground.tour`): each refusal
+    names the file, and the parser's line where there is one. An empty file is
+    refused, since it would silently reset every value to its default.
     """
-    path = resolve(ref)
     where = display_path(path)
     try:
         size = path.stat().st_size
         if size > MAX_BYTES:  # before reading: parsing a huge file takes seconds, and its values fill messages
-            raise PlaygroundError(f"{where}: preset is {size} bytes; the limit is {MAX_BYTES // 2**20} MiB")
+            raise PlaygroundError(f"{where}: {what} is {size} bytes; the limit is {MAX_BYTES // 2**20} MiB")
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise PlaygroundError(f"{where}: not valid TOML: {exc}") from None
@@ -91,12 +91,16 @@ def read(ref: str | Path, *, strict: bool = True) -> Preset:
     except OSError as exc:
         raise PlaygroundError(f"{where}: cannot read ({exc.strerror})") from None
     if not data:
-        # An empty file would silently reset every value to its default.
-        raise PlaygroundError(f"{where}: empty preset (a preset has a description and a [params] table)")
-    extra = sorted(set(data) - {"description", "params"})
-    if extra:
-        raise PlaygroundError(f"{where}: unknown top-level key {schema.clip(extra[0])!r}; a preset has 'description' and a [params] table")
-    params = data.get("params", {})
+        raise PlaygroundError(f"{where}: empty {what} (a {what} has {holds})")
+    return data
+
+
+def check_params(params: Any, where: str, *, strict: bool = True) -> tuple[dict[str, Any], list[str]]:
+    """A ``[params]`` table checked against the schema: (the known values, coerced; the unknown names).
+
+    With ``strict`` an unknown parameter is an error (with a close match); a bad
+    value or a broken constraint always is.
+    """
     if not isinstance(params, dict):
         raise PlaygroundError(f"{where}: 'params' must be a table ([params])")
     unknown = [k for k in params if k not in schema.BY_NAME]
@@ -104,7 +108,23 @@ def read(ref: str | Path, *, strict: bool = True) -> Preset:
         schema.lookup(unknown[0], where)  # raises, with a close match
     known = {k: v for k, v in params.items() if k in schema.BY_NAME}
     checked = schema.override(schema.defaults(), known, where)  # values and constraints
-    return Preset(path, str(data.get("description", "")), {k: checked[k] for k in known}, unknown)
+    return {k: checked[k] for k in known}, unknown
+
+
+def read(ref: str | Path, *, strict: bool = True) -> Preset:
+    """Parse and check a preset file.
+
+    With ``strict`` an unknown parameter is an error; otherwise it is listed in
+    :attr:`Preset.unknown` and the known values are kept.
+    """
+    path = resolve(ref)
+    where = display_path(path)
+    data = read_table(path)
+    extra = sorted(set(data) - {"description", "params"})
+    if extra:
+        raise PlaygroundError(f"{where}: unknown top-level key {schema.clip(extra[0])!r}; a preset has 'description' and a [params] table")
+    params, unknown = check_params(data.get("params", {}), where, strict=strict)
+    return Preset(path, str(data.get("description", "")), params, unknown)
 
 
 def values_for(ref: str | Path | None, *, strict: bool = True) -> dict[str, Any]:
