@@ -3,6 +3,7 @@
 ``playground``               the live window where there is a display; a headless render where there is none
 ``playground run``           the live window (GLFW + Dear ImGui)
 ``playground render``        one frame, headless, to a PNG
+``playground tour``          the guided tour of the technique in the window; ``--render DIR`` writes its pictures
 ``playground bench``         the optimisation ladder, timed
 ``playground presets``       the presets, one line each
 ``playground params``        every parameter of the schema
@@ -49,6 +50,12 @@ def build_parser() -> argparse.ArgumentParser:
                              "(default: no limit)")
     render.add_argument("--view", help=f"the final image or one term alone: {', '.join(schema.VIEWS)}")
     render.add_argument("--out", default="out/render.png", help="output PNG (default out/render.png; folders are created)")
+
+    tour = sub.add_parser("tour", help="the guided tour of the technique: one chapter per term, Page Down for the next")
+    tour.add_argument("path", nargs="?", metavar="FOLDER", help="a folder of chapter .toml files (default: tours/technique)")
+    tour.add_argument("--render", metavar="DIR", help="write each chapter's picture headless to DIR/NN-slug.png and exit")
+    tour.add_argument("--size", help="window size (default 1280x720), or with --render the picture size (default 640x360)")
+    tour.add_argument("--backend", default="egl", help="headless OpenGL backend for --render: egl (default) or osmesa")
 
     bench = sub.add_parser("bench", help="time each rung of the optimisation ladder")
     _add_scene_options(bench)
@@ -122,6 +129,23 @@ def cmd_run(args) -> int:
     from .window import run_window
 
     return run_window(preset=args.preset, size=_size(args.size))
+
+
+def cmd_tour(args) -> int:
+    from . import tour
+
+    chapters = tour.load(args.path or tour.DEFAULT_TOUR)  # every chapter checked before a window or a file
+    if args.render:
+        size = _size(args.size or "x".join(map(str, DEFAULT_SIZE)))
+        for path in tour.render_chapters(chapters, args.render, size, args.backend):
+            print(f"wrote {path}")
+        return 0
+    if not has_display():
+        raise PlaygroundError("no display to open the tour's window on (DISPLAY is not set); "
+                              "'playground tour --render DIR' writes its pictures headless")
+    from .window import run_window
+
+    return run_window(size=_size(args.size or "1280x720"), tour=chapters)
 
 
 def cmd_bench(args) -> int:

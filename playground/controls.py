@@ -6,7 +6,7 @@ focus) never reaches the camera.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Callable
 
 import glfw
 from imgui_bundle import imgui
@@ -24,6 +24,12 @@ class InputControls:
         self._last_cursor: tuple[float, float] | None = None
         self._keys_down: set[int] = set()
         self.scroll = 0.0  # wheel steps since the last frame (the scroll callback adds to it)
+        #: GLFW key -> what a press of it does, for keys that other parts of the window bring (the tour's)
+        self.bindings: dict[int, Callable[[], None]] = {}
+
+    def bind(self, key: int, action: Callable[[], None]) -> None:
+        """Run ``action`` once each time ``key`` goes down (not while it is held, nor while imgui has the keyboard)."""
+        self.bindings[key] = action
 
     def on_scroll(self, window, dx: float, dy: float) -> None:
         self.scroll += dy
@@ -68,9 +74,11 @@ class InputControls:
         up = key(glfw.KEY_E) - key(glfw.KEY_Q)
         if forward or side or up:
             camera.fly(forward, side, up, dt * fast)
-        pressed = {k for k in (glfw.KEY_SPACE, glfw.KEY_TAB, glfw.KEY_F12, glfw.KEY_F5) if key(k)}
+        pressed = {k for k in (glfw.KEY_SPACE, glfw.KEY_TAB, glfw.KEY_F12, glfw.KEY_F5, *self.bindings) if key(k)}
         for k in pressed - self._keys_down:
-            if k == glfw.KEY_SPACE:
+            if k in self.bindings:
+                self.bindings[k]()
+            elif k == glfw.KEY_SPACE:
                 app.playing = not app.playing
             elif k == glfw.KEY_TAB:
                 app.show_panel = not app.show_panel

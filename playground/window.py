@@ -53,6 +53,7 @@ from .files import remove_stale_temporaries
 from .pipeline import Renderer
 from .session import PresetSession
 from .shaders import ShaderError
+from .tour import Chapter, TourController
 from .watch import Settler
 
 log = logging.getLogger(__name__)
@@ -105,11 +106,13 @@ class App:
     settler : when a changed shader or preset file counts as saved (see :mod:`playground.watch`).
     frame_limit_s : a rebuilt program whose frame would take longer than this is refused with a
         message, and the last good one keeps running (F5 or :meth:`force_slow_programs` runs it anyway).
+    tour : the chapters of a guided tour (:func:`playground.tour.load`); the window opens at the first.
     """
 
     def __init__(self, *, preset: str | Path | None = None, size: tuple[int, int] = (1280, 720),
                  title: str = TITLE, roots=(), glsl_root: Path = GLSL_ROOT, measure: bool = True, playing: bool = True,
-                 vsync: bool = True, settler: Settler | None = None, frame_limit_s: float | None = 2.0) -> None:
+                 vsync: bool = True, settler: Settler | None = None, frame_limit_s: float | None = 2.0,
+                 tour: list[Chapter] | None = None) -> None:
         self.values: dict[str, Any] = schema.defaults()
         self.messages: deque = deque(maxlen=12)  # (level, text, time)
         self.times = FrameTimes()
@@ -150,6 +153,7 @@ class App:
         self._init_imgui()
         self.panel = ui.Panel(self)
         self.load_preset(preset_file)
+        self.tour = TourController(self, tour) if tour else None
 
     # -- window and imgui ---------------------------------------------------------------------------
     def _open_window(self, size: tuple[int, int], title: str, vsync: bool) -> None:
@@ -390,8 +394,12 @@ class App:
         imgui.backends.glfw_new_frame()
         imgui.new_frame()
         self.controls.handle(dt)
+        if self.tour is not None:
+            self.tour.advance(dt)
         if self.show_panel:
             self.panel.draw()
+            if self.tour is not None:
+                self.tour.draw()
         else:
             self.panel.rects.clear()
 
@@ -435,9 +443,10 @@ class App:
             self.renderer.frame_limit_s = limit
 
 
-def run_window(preset: str | Path | None = None, size: tuple[int, int] = (1280, 720)) -> int:
-    """``playground run``: open the window and step it until it is closed."""
-    app = App(preset=preset, size=size)
+def run_window(preset: str | Path | None = None, size: tuple[int, int] = (1280, 720),
+               tour: list[Chapter] | None = None) -> int:
+    """``playground run`` (and ``playground tour``): open the window and step it until it is closed."""
+    app = App(preset=preset, size=size, tour=tour)
     try:
         while not app.should_close:
             if not app.step():
