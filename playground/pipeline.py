@@ -464,6 +464,13 @@ class Renderer:
         frame.versions[p.name] = p.version
         return program
 
+    @property
+    def last_values(self) -> dict[str, Any]:
+        """The parameter values the last frame was rendered with (what a window test checks it drew)."""
+        if self._last is None:
+            raise PlaygroundError("no frame rendered yet")
+        return dict(self._last.values)
+
     def bindings(self) -> tuple[dict[str, Any], dict[str, Any], dict[str, int]]:
         """The last frame's uniforms, its sampler uniforms' textures (every pass's inputs) and
         the schema's defines: what a probe of a shader function needs to see what the frame

@@ -178,6 +178,8 @@ class TourController:
         #: seconds into the running animation (None: none runs)
         self.elapsed: float | None = None
         self.rect: tuple[float, float, float, float] | None = None  # the panel's (x, y, w, h) after a frame
+        #: each button's (x, y, w, h) after a frame, by label ("previous", "next", "animate", "restore")
+        self.buttons: dict[str, tuple[float, float, float, float]] = {}
         self._bind_keys()
         self.go(0)
 
@@ -228,6 +230,15 @@ class TourController:
         if self.elapsed >= anim.seconds:
             self.elapsed = None
 
+    def _button(self, label: str, key: str, tooltip: str) -> bool:
+        from imgui_bundle import imgui
+
+        clicked = imgui.button(label)
+        lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+        self.buttons[key] = (lo.x, lo.y, hi.x - lo.x, hi.y - lo.y)
+        imgui.set_item_tooltip(tooltip)
+        return clicked
+
     def draw(self) -> None:
         """The chapter's panel: number, title, caption, equation, source and the buttons."""
         from imgui_bundle import imgui
@@ -245,27 +256,25 @@ class TourController:
                 for line in chapter.equation.splitlines():
                     imgui.text_colored((0.75, 0.9, 1.0, 1.0), f"  {line}")
             imgui.text_disabled(chapter.source)
+            self.buttons.clear()
             imgui.begin_disabled(self.index == 0)
-            if imgui.button("< Previous"):
+            if self._button("< Previous", "previous", "The previous chapter (Page Up)."):
                 self.previous()
             imgui.end_disabled()
-            imgui.set_item_tooltip("The previous chapter (Page Up).")
             imgui.same_line()
             imgui.begin_disabled(self.index == n - 1)
-            if imgui.button("Next >"):
+            if self._button("Next >", "next", "The next chapter (Page Down)."):
                 self.next()
             imgui.end_disabled()
-            imgui.set_item_tooltip("The next chapter (Page Down).")
             anim = chapter.animation
             if anim is not None:
                 imgui.same_line()
-                if imgui.button(f"Animate {anim.name} (P)"):
+                if self._button(f"Animate {anim.name} (P)", "animate",
+                                f"{anim.name} from {anim.start:g} to {anim.end:g} in {anim.seconds:g} s."):
                     self.play()
-                imgui.set_item_tooltip(f"{anim.name} from {anim.start:g} to {anim.end:g} in {anim.seconds:g} s.")
             imgui.same_line()
-            if imgui.button("Restore"):
+            if self._button("Restore", "restore", "This chapter's values again (after playing with the sliders)."):
                 self.go(self.index)
-            imgui.set_item_tooltip("This chapter's values again (after playing with the sliders).")
         pos, size = imgui.get_window_pos(), imgui.get_window_size()
         self.rect = (pos.x, pos.y, size.x, size.y)
         imgui.end()
