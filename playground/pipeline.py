@@ -163,6 +163,9 @@ class Renderer:
     _queries: dict[str, moderngl.Query] = field(default_factory=dict)
     _reported: set = field(default_factory=set)
     _last: Frame | None = None  # the last frame, for trial draws of rebuilt programs
+    #: the frame being rendered: a program built during it is tried on its inputs, since the last
+    #: frame's may have been released by this one (a target made anew at another render scale)
+    _rendering: Frame | None = None
     _trial: _Target | None = None
 
     def __post_init__(self) -> None:
@@ -271,7 +274,7 @@ class Renderer:
         frame sent, or when a trial draw at a small size predicts a frame slower than
         :attr:`frame_limit_s`.
         """
-        frame = self._last
+        frame = self._rendering or self._last
         if frame is None:
             return
         fragment = Path(key[1])
@@ -400,9 +403,13 @@ class Renderer:
         self.ctx.disable(moderngl.BLEND | moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ran: list[moderngl.Program] = []
         self.timings = {}
-        for p in self.passes:
-            if p.is_enabled(values):
-                ran.append(self._run(p, state))
+        self._rendering = state
+        try:
+            for p in self.passes:
+                if p.is_enabled(values):
+                    ran.append(self._run(p, state))
+        finally:
+            self._rendering = None
         self._report_ignored(values, ran)
         self._last = state
         self._states.prune(self.programs.programs)

@@ -109,3 +109,16 @@ def test_reloads_leave_no_gl_object_and_no_cache_entry_behind(tmp_path):
         assert len(renderer._states) == states
     finally:
         renderer.release()
+
+
+@window
+def test_a_new_program_at_a_new_render_scale_is_tried_on_this_frames_targets(make_app):
+    """Quarter resolution, then full resolution and another view in one change (as a tour chapter makes
+    it): the new clouds program's trial draw bound the last frame's quarter-size targets, which this
+    frame had just released, and the window died with AttributeError ('InvalidObject' has no 'use')."""
+    app = make_app(size=(64, 40))
+    assert app.set_params({"render_scale": "quarter"})
+    assert app.step()
+    assert app.set_params({"render_scale": "full", "view": "atmosphere"})
+    assert app.step()
+    assert app.renderer.last_values["view"] == "atmosphere" and app.overlay_lines() == []
