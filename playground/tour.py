@@ -267,12 +267,11 @@ class TourController:
                 self.next()
             imgui.end_disabled()
             anim = chapter.animation
-            if anim is not None:
-                imgui.same_line()
+            if anim is not None:  # on a row of its own, so that the buttons fit a small window
                 if self._button(f"Animate {anim.name} (P)", "animate",
                                 f"{anim.name} from {anim.start:g} to {anim.end:g} in {anim.seconds:g} s."):
                     self.play()
-            imgui.same_line()
+                imgui.same_line()
             if self._button("Restore", "restore", "This chapter's values again (after playing with the sliders)."):
                 self.go(self.index)
         pos, size = imgui.get_window_pos(), imgui.get_window_size()

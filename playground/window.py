@@ -393,9 +393,9 @@ class App:
         imgui.backends.opengl3_new_frame()
         imgui.backends.glfw_new_frame()
         imgui.new_frame()
-        self.controls.handle(dt)
         if self.tour is not None:
-            self.tour.advance(dt)
+            self.tour.advance(dt)  # before the keys, so that an animation started now shows its start first
+        self.controls.handle(dt)
         if self.show_panel:
             self.panel.draw()
             if self.tour is not None:
