@@ -27,3 +27,4 @@ def _data(name: str) -> Path:
 #: The shader library; $CLOUD_PLAYGROUND_GLSL points it at a copy to experiment on.
 GLSL_ROOT = Path(os.environ.get("CLOUD_PLAYGROUND_GLSL") or _data("glsl")).resolve()
 PRESETS_ROOT = _data("presets")
+TOURS_ROOT = _data("tours")
