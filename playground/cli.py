@@ -4,6 +4,7 @@
 ``playground run``           the live window (GLFW + Dear ImGui)
 ``playground render``        one frame, headless, to a PNG
 ``playground bench``         the optimisation ladder, timed
+``playground figures``       the talk's figures as PNG (the optional extra ``figures``)
 ``playground presets``       the presets, one line each
 ``playground params``        every parameter of the schema
 ``playground shader --expand FILE``  a shader with its includes expanded
@@ -33,6 +34,8 @@ def _add_scene_options(p: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from .figures import DEFAULT_BENCH, DEFAULT_OUT, NAMES
+
     parser = argparse.ArgumentParser(prog="playground", description="Real-time volumetric cloud shaders: render, tweak and test.")
     sub = parser.add_subparsers(dest="command")
 
@@ -53,9 +56,19 @@ def build_parser() -> argparse.ArgumentParser:
     bench = sub.add_parser("bench", help="time each rung of the optimisation ladder")
     _add_scene_options(bench)
     bench.add_argument("--size", default="640x360", help="render size WxH (default 640x360)")
-    bench.add_argument("--json", metavar="FILE", help="write the table as JSON")
+    bench.add_argument("--json", metavar="FILE", default=str(DEFAULT_BENCH),
+                       help=f"write the table as JSON (default {DEFAULT_BENCH}, which 'playground figures' reads)")
     bench.add_argument("--out-dir", default="out/bench", help="folder for each rung's image (default out/bench)")
     bench.add_argument("--frames", type=int, default=5, help="timed frames per rung after warm-up (default 5)")
+
+    figures = sub.add_parser("figures", help="draw the talk's figures from the project's own code, as PNG")
+    figures.add_argument("--out", default=str(DEFAULT_OUT), metavar="DIR", help=f"folder for NAME.png (default {DEFAULT_OUT})")
+    figures.add_argument("--only", action="append", metavar="NAME",
+                         help=f"make only this figure (repeatable): {', '.join(NAMES)}")
+    figures.add_argument("--bench", default=str(DEFAULT_BENCH), metavar="FILE",
+                         help=f"the 'playground bench --json' file the ladder figure reads (default {DEFAULT_BENCH}; "
+                              "without it, the ladder is skipped)")
+    figures.add_argument("--quick", action="store_true", help="small noise and one droplet size: seconds, not a minute")
 
     sub.add_parser("presets", help="list the presets")
     params = sub.add_parser("params", help="list every parameter")
@@ -128,6 +141,18 @@ def cmd_bench(args) -> int:
     from .bench import run_bench
 
     return run_bench(args)
+
+
+def cmd_figures(args) -> int:
+    from . import figures
+
+    figures.require_libraries()
+    opts = figures.options(bench=Path(args.bench), quick=args.quick)
+    out = Path(args.out)
+    for figure in figures.selected(args.only, opts, lambda line: print(f"playground: {line}", file=sys.stderr)):
+        path, _ = figures.write(figure, opts, out)
+        print(f"wrote {path} ({figure.caption})")
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -48,9 +48,13 @@ float detailErosion(vec3 p) {
 // Samples use mip level 0: the march's loop is non-uniform control flow, where implicit
 // derivatives (and so texture()'s automatic level) are undefined.
 
-// The talk's erosion of the base shape by the profile: saturate(N - (1 - dp)).
+// The talk's erosion of a base-noise value N by the profile: saturate(N - (1 - dp)).
+float erodeByProfile(float base, float dp) {
+    return saturate(base - (1.0 - dp));
+}
+
 float erodedBase(vec3 p, float dp) {
-    return saturate(baseShape(p) - (1.0 - dp));
+    return erodeByProfile(baseShape(p), dp);
 }
 
 // The final density from the eroded base and a detail value (the detail noise, or a
