@@ -50,7 +50,8 @@ def phase_functions(diameters=(5.0, 10.0, 20.0), samples: int = 1441) -> dict[st
         phase = ["lighting/phase.glsl"]
         out["curves"][float(d)] = {
             "mie": cloud.p_cmp,
-            "g": cloud.g,
+            "g": cloud.g,                     # from the averaged phase function
+            "g_miepython": cloud.g_efficiencies,  # from miepython's own g per size, weighted by sigma_sca
             "jendersie_deon": evaluate("phaseJendersieDEon(mu, d)", includes=phase, mu=mu, d=float(d)).astype(np.float64),
             "hg": evaluate("phaseHenyeyGreenstein(mu, g)", includes=phase, mu=mu, g=cloud.g).astype(np.float64),
             "draine": evaluate("phaseDraine(mu, g, 1.0)", includes=phase, mu=mu, g=cloud.g).astype(np.float64),
