@@ -237,7 +237,10 @@ def test_missing_matplotlib_is_one_line_naming_the_install(monkeypatch, tmp_path
 
 
 def test_the_command_writes_every_figure(ctx, tmp_path, bench_json, capsys):
-    """Every figure of the registry as a PNG with something drawn in it, at the quick sizes."""
+    """Every figure of the registry as a PNG with something drawn in it, at the quick sizes.
+
+    Planted: the ladder skipped even with a bench JSON given: fails on ladder.png.
+    """
     pytest.importorskip("matplotlib")
     out = tmp_path / "figures"
     assert cli.main(["figures", "--quick", "--out", str(out), "--bench", str(bench_json)]) == 0
