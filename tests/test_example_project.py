@@ -24,7 +24,7 @@ from playground import ROOT
 
 EXAMPLE = ROOT / "examples" / "shader-tests"
 #: what `pip install` builds the package from (pyproject.toml's packages and readme)
-PROJECT_FILES = ("pyproject.toml", "README.md", "playground", "glsl", "presets")
+PROJECT_FILES = ("pyproject.toml", "README.md", "playground", "glsl", "presets", "tours")
 #: the edit of the example's GLSL function: the sunlit colour of slabTint, bluer
 SUN = "vec3 sun = vec3(1.00, 0.85, 0.60);"
 BLUER_SUN = "vec3 sun = vec3(0.60, 0.85, 1.00);"
