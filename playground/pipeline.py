@@ -47,7 +47,7 @@ from typing import Any, Mapping
 import moderngl
 import numpy as np
 
-from . import GLSL_ROOT, bluenoise, schema
+from . import GLSL_ROOT, bluenoise, clock as sky_clock, schema
 from .errors import PlaygroundError
 from .files import atomic_write
 from .noise import NoiseTextures
@@ -381,6 +381,7 @@ class Renderer:
             raise PlaygroundError(f"--size {width}x{height}: width and height must be at least 1")
         if not math.isfinite(time):
             raise PlaygroundError(f"time {time}: expected a finite number of seconds")
+        values = sky_clock.resolve(values, time)  # the layer from the air, the sun from the clock
         self._prepare_noise(values)
         scale = RENDER_SCALES[values["render_scale"]]
         n = int(values["taa_frames"])

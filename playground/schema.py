@@ -28,7 +28,7 @@ from typing import Any, Iterable, Mapping
 
 from .errors import PlaygroundError
 
-GROUPS = ("model", "noise", "medium", "lighting", "atmosphere", "environment", "phase", "march", "camera", "output")
+GROUPS = ("model", "weather", "noise", "medium", "lighting", "atmosphere", "environment", "phase", "march", "camera", "output")
 _VECTOR_SIZES = {"vec2": 2, "vec3": 3, "vec4": 4, "color": 3}
 
 
@@ -188,6 +188,34 @@ PARAMS: tuple[Param, ...] = (
     _p("wind_speed", "float", 15.0, "model", "Wind speed: the noise and maps drift by wind_speed * time (no change at time 0).", 0.0, 200.0, unit="m/s"),
     _p("wind_direction", "float", 30.0, "model", "Direction the wind blows toward, clockwise from -z (no change at time 0 or wind_speed 0).", 0.0, 360.0, unit="deg"),
     _p("planet_radius", "float", 6360000.0, "model", "Planet radius: the layer is a spherical shell, so the horizon is finite.", 100000.0, 100000000.0, unit="m", log=True),
+    # -- Weather: the maps from the air's state and the ground's heating (docs/weather.md) -------
+    _p("layer_from_air", "bool", False, "weather",
+       "Cloud base at the lifting condensation level and top where a rising parcel stops being buoyant, from "
+       "surface_temperature, dew_point and lapse_rate (off: cloud_bottom and cloud_top).", kind="host"),
+    _p("surface_temperature", "float", 25.0, "weather", "Air temperature at the surface.", -30.0, 45.0, unit="degC",
+       kind="host", requires={"layer_from_air": (True,)}),
+    _p("dew_point", "float", 15.0, "weather", "Dew point at the surface (at most surface_temperature): Espy's base is "
+       "125 m per kelvin of dew-point depression.", -40.0, 35.0, unit="degC", kind="host",
+       requires={"layer_from_air": (True,)}),
+    _p("lapse_rate", "float", 6.0, "weather", "The air's lapse rate above the mixed layer (above the moist adiabat, "
+       "about 4-6.5 K/km: unstable, tall clouds; below it: a thin stable layer).", 2.0, 12.0, unit="K/km",
+       kind="host", requires={"layer_from_air": (True,)}),
+    _p("weather", "choice", "noise", "weather",
+       "Where the coverage and type maps come from: baked noise drifting with the wind, or a simulation of vapour, "
+       "cloud water and buoyancy over heated ground with a diurnal cycle.", kind="define",
+       choices=("noise", "simulated")),
+    _p("time_of_day", "float", 13.0, "weather", "Local solar time at time 0 (the simulated day starts at 06:00).",
+       0.0, 24.0, unit="h", kind="host"),
+    _p("time_speed", "float", 60.0, "weather", "Simulated seconds per second of time (the clock that the simulation "
+       "and the sun follow).", 0.0, 3600.0, kind="host", log=False),
+    _p("thermal_strength", "float", 1.0, "weather", "How strongly the heated ground raises the air's buoyancy.",
+       0.0, 3.0, requires={"weather": ("simulated",)}),
+    _p("sun_from_clock", "bool", False, "weather", "The sun follows the time of day at latitude and day_of_year "
+       "(off: sun_elevation and sun_azimuth).", kind="host"),
+    _p("latitude", "float", 45.0, "weather", "Latitude of the scene, for the sun's path.", -90.0, 90.0, unit="deg",
+       kind="host", requires={"sun_from_clock": (True,)}),
+    _p("day_of_year", "int", 172, "weather", "Day of the year, for the sun's declination.", 1, 366, kind="host",
+       requires={"sun_from_clock": (True,)}),
     # -- Noise: the generated textures ---------------------------------------------------------
     _p("base_noise_size", "int", 96, "noise", "Voxels per side of the tiling base (Perlin-Worley) 3D texture.", 16, 256, kind="bake"),
     _p("base_frequency", "int", 4, "noise", "Worley cells (and Perlin periods) per tile of the base texture's first octave.", 1, 16, kind="bake"),
@@ -363,6 +391,11 @@ def check(values: Mapping[str, Any], where: str) -> None:
     if values["cloud_top"] <= values["cloud_bottom"]:
         raise PlaygroundError(
             f"{where}: cloud_top={_fmt(values['cloud_top'])} must be above cloud_bottom={_fmt(values['cloud_bottom'])}"
+        )
+    if values["dew_point"] > values["surface_temperature"]:
+        raise PlaygroundError(
+            f"{where}: dew_point={_fmt(values['dew_point'])} must not be above "
+            f"surface_temperature={_fmt(values['surface_temperature'])}"
         )
     for name in ("stratus_gradient", "cumulus_gradient"):
         g = values[name]

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any, Iterable, Mapping
 
 import numpy as np
 
-from . import presets, schema
+from . import presets, schema, weather_panel
 from .errors import PlaygroundError
 from .shaders import display_path
 
@@ -335,6 +335,8 @@ class Panel:
             imgui.set_item_tooltip(f"Every {group} parameter back to its default.")
             for p in members:
                 self._draw_param(p)
+            if group == "weather":
+                weather_panel.draw_summary(app)
             imgui.pop_id()
 
     def _draw_param(self, p: schema.Param) -> None:

@@ -42,7 +42,7 @@ def test_a_new_parameter_in_a_new_group_still_gets_a_widget():
 
 
 @pytest.mark.parametrize("query, want", [
-    ("sun", {"sun_elevation", "sun_azimuth", "sun_color", "sun_intensity", "sun_angular_radius"}),
+    ("sun", {"sun_elevation", "sun_azimuth", "sun_color", "sun_intensity", "sun_angular_radius", "sun_from_clock"}),
     ("sun el", {"sun_elevation"}),
     ("SUN_EL", {"sun_elevation"}),
     ("nothing-like-this", set()),
