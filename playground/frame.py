@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, Mapping
 import moderngl
 
 from .passes import Pass, Size
+from .weather import SimulationPass
 
 if TYPE_CHECKING:  # pragma: no cover
     from .pipeline import Renderer
@@ -106,6 +107,10 @@ class PresentPass(Pass):
         return frame.output
 
 
+def _simulated(values: Mapping[str, Any]) -> bool:
+    return values["weather"] == "simulated"
+
+
 def _atmosphere(values: Mapping[str, Any]) -> bool:
     return bool(values["atmosphere"])
 
@@ -113,11 +118,18 @@ def _atmosphere(values: Mapping[str, Any]) -> bool:
 def default_passes() -> list[Pass]:
     """The frame, in order: the atmosphere's look-up tables (cached), the cloud shadow map, the
     aerial-perspective volume, clouds, resolve, present."""
-    noise = {"u_baseNoise": "noise.base", "u_detailNoise": "noise.detail", "u_weatherMap": "noise.weather"}
+    noise = {"u_baseNoise": "noise.base", "u_detailNoise": "noise.detail", "u_weatherMap": "weather_map"}
     transmittance = {"u_transmittanceLut": "transmittance_lut"}
     scattering = {**transmittance, "u_multiScatteringLut": "multiscattering_lut"}
     shadow = {"u_cloudShadowMap": "cloud_shadow"}
     return [
+        # The weather (docs/weather.md): the simulation steps only when the clock moves; the map it and the
+        # painted layer give is rebuilt only when either changed (with weather = noise: the baked map).
+        SimulationPass("weather_state", "weather/simulate.frag", size=lambda v: (v["weather_size"],) * 2,
+                       components=4, enabled=_simulated),
+        Pass("weather_map", "weather/weather_map.frag", cached=True, size=lambda v: (v["weather_size"],) * 2,
+             inputs={"u_noiseWeather": "noise.weather", "u_simState": "weather_state", "u_paint": "weather.paint"},
+             dtype="f1", repeat_x=True, repeat_y=True),
         # Hillaire's atmosphere (docs/atmosphere.md): each table is rebuilt only when what it reads changes.
         Pass("transmittance_lut", "atmosphere/transmittance_lut.frag", size=(256, 64), cached=True,
              enabled=_atmosphere),

@@ -206,6 +206,7 @@ class Pass:
         (and its published texture is what it last was, if any).
     filter : the target texture's filter (LINEAR or NEAREST).
     repeat_x : the target wraps horizontally (an azimuth).
+    repeat_y : the target wraps vertically too (a tiling map).
     """
 
     name: str
@@ -219,6 +220,7 @@ class Pass:
     enabled: Callable[[Mapping[str, Any]], bool] | None = None
     filter: int = moderngl.LINEAR
     repeat_x: bool = False
+    repeat_y: bool = False
     #: times the pass has run (a cached pass: times its inputs changed)
     runs: int = field(default=0, init=False)
     #: version of its published texture, counted up on each run (what cached passes after it key on)
@@ -248,7 +250,16 @@ class Pass:
     def output(self, renderer, frame) -> moderngl.Framebuffer:
         """The framebuffer the pass draws into (default: its own target, kept between frames)."""
         return renderer.target(self.name, self.target_size(frame), self.components, self.dtype,
-                               self.filter, self.repeat_x)
+                               self.filter, self.repeat_x, self.repeat_y)
+
+    def execute(self, renderer, frame, program: moderngl.Program, uniforms: Mapping[str, Any],
+                fbo: moderngl.Framebuffer) -> None:
+        """Draw the pass into ``fbo`` once (a pass that steps a state draws as often as it needs)."""
+        renderer.draw_pass(self, program, uniforms, fbo)
+
+    def release(self) -> None:
+        """Release what the pass holds itself (the renderer's targets are the renderer's)."""
+        self.forget()
 
     def publish(self, frame, fbo: moderngl.Framebuffer) -> None:
         """Make the pass's result an input of the passes after it, under its name."""

@@ -152,6 +152,10 @@ class Renderer:
     _noise_key: dict | None = None
     _noise_version: int = 0
     _blue_noise: moderngl.Texture | None = None
+    #: the painted layer (playground/paint.py): a (size, size, 4) uint8 array, None: nothing painted
+    _paint: np.ndarray | None = None
+    _paint_texture: moderngl.Texture | None = None
+    _paint_version: int = 0
     _targets: dict[str, _Target] = field(default_factory=dict)
     _slots: list[_Slot] = field(default_factory=list)
     _depth: moderngl.Texture | None = None
@@ -191,10 +195,32 @@ class Renderer:
             tex.repeat_x = tex.repeat_y = True
             self._blue_noise = tex
 
+    def set_paint(self, layer: np.ndarray | None) -> None:
+        """Paint coverage and type onto the weather map (a layer of :mod:`playground.paint`; None: none).
+        The array is copied: a later change of it needs another call."""
+        self._paint = None if layer is None else np.ascontiguousarray(layer, np.uint8).copy()
+        if self._paint_texture is not None:
+            self._paint_texture.release()
+            self._paint_texture = None
+        self._paint_version += 1
+
+    def _paint_layer(self) -> moderngl.Texture:
+        if self._paint_texture is None:
+            from .paint import neutral
+
+            layer = self._paint if self._paint is not None else neutral(1)
+            tex = self.ctx.texture(layer.shape[1::-1], 4, layer.tobytes())
+            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            tex.repeat_x = tex.repeat_y = True
+            self._paint_texture = tex
+        return self._paint_texture
+
     def _resources(self) -> tuple[dict[str, Any], dict[str, int]]:
         textures = {"noise.base": self._noise.base, "noise.detail": self._noise.detail,
                     "noise.weather": self._noise.weather, "blue_noise": self._blue_noise}
-        return textures, {name: self._noise_version for name in textures}
+        versions = {name: self._noise_version for name in textures}
+        textures["weather.paint"], versions["weather.paint"] = self._paint_layer(), self._paint_version
+        return textures, versions
 
     def _empty_texture(self) -> moderngl.Texture:
         """A 1x1 texture of zeros: what a pass left out of the frame gives the passes that read it."""
@@ -204,14 +230,14 @@ class Renderer:
         return self._targets["empty"].texture
 
     def _texture(self, size: tuple[int, int], components: int, dtype: str,
-                 filter: int = moderngl.LINEAR, repeat_x: bool = False) -> moderngl.Texture:
+                 filter: int = moderngl.LINEAR, repeat_x: bool = False, repeat_y: bool = False) -> moderngl.Texture:
         tex = self.ctx.texture(size, components, dtype=dtype)
         tex.filter = (filter, filter)
-        tex.repeat_x, tex.repeat_y = repeat_x, False
+        tex.repeat_x, tex.repeat_y = repeat_x, repeat_y
         return tex
 
     def target(self, name: str, size: tuple[int, int], components: int, dtype: str,
-               filter: int = moderngl.LINEAR, repeat_x: bool = False) -> moderngl.Framebuffer:
+               filter: int = moderngl.LINEAR, repeat_x: bool = False, repeat_y: bool = False) -> moderngl.Framebuffer:
         """The framebuffer of the named target, made anew when its size or format changes."""
         target = self._targets.get(name)
         if target is None or target.texture.size != size or target.texture.components != components \
@@ -222,7 +248,7 @@ class Renderer:
                 for p in self.passes:
                     if p.name == name:
                         p.forget()
-            tex = self._texture(size, components, dtype, filter, repeat_x)
+            tex = self._texture(size, components, dtype, filter, repeat_x, repeat_y)
             target = self._targets[name] = _Target(tex, self.ctx.framebuffer([tex]))
         return target.fbo
 
@@ -455,15 +481,20 @@ class Renderer:
         # Each pass binds its target before its timer query begins: a tiling rasteriser
         # (llvmpipe) bins the query's begin into the scene of the bound framebuffer, so a
         # query begun earlier would also time the tail of the previous pass.
-        fbo.use()
-        fbo.viewport = (0, 0, *fbo.size)
-        with self._timed(p.name):
-            draw(self._states, program, {**frame.uniforms, **uniforms, "u_targetSize": tuple(map(float, fbo.size))},
-                 p.where(self.glsl_root))
+        p.execute(self, frame, program, {**frame.uniforms, **uniforms}, fbo)
         p.ran(key if p.cached else None)
         p.publish(frame, fbo)
         frame.versions[p.name] = p.version
         return program
+
+    def draw_pass(self, p: Pass, program: moderngl.Program, uniforms: Mapping[str, Any],
+                  fbo: moderngl.Framebuffer) -> None:
+        """One draw of pass ``p``'s program into ``fbo``, timed under the pass's name."""
+        fbo.use()
+        fbo.viewport = (0, 0, *fbo.size)
+        with self._timed(p.name):
+            draw(self._states, program, {**uniforms, "u_targetSize": tuple(map(float, fbo.size))},
+                 p.where(self.glsl_root))
 
     def bindings(self) -> tuple[dict[str, Any], dict[str, Any], dict[str, int]]:
         """The last frame's uniforms, its sampler uniforms' textures (every pass's inputs) and
@@ -532,6 +563,12 @@ class Renderer:
             data = np.concatenate([data, np.zeros((height, width, 4 - texture.components), np.float32)], axis=2)
         return data[::-1].copy()
 
+    def weather_map(self) -> np.ndarray:
+        """The last frame's weather map as the model reads it, (size, size, 4) uint8, row j at v = (j + 0.5) / size."""
+        texture = self._targets["weather_map"].texture
+        width, height = texture.size
+        return np.frombuffer(texture.read(), np.uint8).reshape(height, width, 4).copy()
+
     def release(self) -> None:
         self._unbind()
         for obj in self._targets.values():
@@ -541,12 +578,15 @@ class Renderer:
         self._states.clear()
         self._queries.clear()
         for p in self.passes:
-            p.forget()
+            p.release()
         self._release_window()
         self._history_key = self._camera = self._last = None
         if self._blue_noise is not None:
             self._blue_noise.release()
             self._blue_noise = None
+        if self._paint_texture is not None:
+            self._paint_texture.release()
+            self._paint_texture = None
         if self._noise is not None:
             self._noise.release()
             self._noise = None

@@ -198,16 +198,18 @@ PARAMS: tuple[Param, ...] = (
        "125 m per kelvin of dew-point depression.", -40.0, 35.0, unit="degC", kind="host",
        requires={"layer_from_air": (True,)}),
     _p("lapse_rate", "float", 6.0, "weather", "The air's lapse rate above the mixed layer (above the moist adiabat, "
-       "about 4-6.5 K/km: unstable, tall clouds; below it: a thin stable layer).", 2.0, 12.0, unit="K/km",
-       kind="host", requires={"layer_from_air": (True,)}),
+       "about 4-6.5 K/km: unstable, tall clouds; below it: a thin stable layer); the simulated weather's "
+       "thermals need more excess in stabler air.", 2.0, 12.0, unit="K/km",
+       requires={"layer_from_air": (True,), "weather": ("simulated",)}),
     _p("weather", "choice", "noise", "weather",
        "Where the coverage and type maps come from: baked noise drifting with the wind, or a simulation of vapour, "
        "cloud water and buoyancy over heated ground with a diurnal cycle.", kind="define",
        choices=("noise", "simulated")),
-    _p("time_of_day", "float", 13.0, "weather", "Local solar time at time 0 (the simulated day starts at 06:00).",
-       0.0, 24.0, unit="h", kind="host"),
-    _p("time_speed", "float", 60.0, "weather", "Simulated seconds per second of time (the clock that the simulation "
-       "and the sun follow).", 0.0, 3600.0, kind="host", log=False),
+    _p("time_of_day", "float", 13.0, "weather", "Local solar time at time 0, the clock that the simulated weather "
+       "and, with sun_from_clock, the sun follow (each simulated day starts at 06:00).",
+       0.0, 24.0, unit="h", kind="host", requires={"weather": ("simulated",)}),
+    _p("time_speed", "float", 60.0, "weather", "Simulated seconds of the clock per second of time.", 0.0, 3600.0,
+       kind="host", requires={"weather": ("simulated",)}),
     _p("thermal_strength", "float", 1.0, "weather", "How strongly the heated ground raises the air's buoyancy.",
        0.0, 3.0, requires={"weather": ("simulated",)}),
     _p("sun_from_clock", "bool", False, "weather", "The sun follows the time of day at latitude and day_of_year "

@@ -14,8 +14,13 @@
 
 uniform sampler2D u_weatherMap;
 
+// The simulated weather (WEATHER_SIMULATED) moves its clouds with the wind itself: its map is read where it is.
 vec4 weatherAt(vec2 xz) {
+#if WEATHER == WEATHER_SIMULATED
+    return textureLod(u_weatherMap, xz / u_coverageScale, 0.0);
+#else
     return textureLod(u_weatherMap, (xz - windOffset().xz) / u_coverageScale, 0.0);
+#endif
 }
 
 float coverageFromNoise(float n, float coverage) {

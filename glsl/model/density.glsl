@@ -22,7 +22,12 @@ uniform sampler3D u_baseNoise;
 uniform sampler3D u_detailNoise;
 
 // The dimensional profile at height fraction h from the weather map's texel (one fetch for both maps).
+// The simulated weather's B channel is the local cloud top, a fraction of the layer: the profile is
+// stretched under it (weak thermals: low clouds).
 float profileFromWeather(vec4 weather, float h) {
+#if WEATHER == WEATHER_SIMULATED
+    h /= max(weather.b, 0.05);
+#endif
     float c = shapedCoverage(coverageFromNoise(weather.r, u_coverage), h);
     return c * heightGradient(cloudTypeFromWeather(weather), h);
 }
