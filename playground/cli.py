@@ -43,7 +43,8 @@ def build_parser() -> argparse.ArgumentParser:
     render = sub.add_parser("render", help="render one frame headless to a PNG")
     _add_scene_options(render)
     render.add_argument("--size", default="x".join(map(str, DEFAULT_SIZE)), help="output size WxH (default 640x360)")
-    render.add_argument("--time", default="0", help="seconds of wind animation, 0 to 1e6 seconds (default 0)")
+    render.add_argument("--time", default="0", help="seconds of time: the wind's drift and the clock (time_of_day + time * time_speed) that the "
+                             "simulated weather and the sun follow, 0 to 1e6 seconds (default 0)")
     render.add_argument("--timeout", metavar="SECONDS",
                         help="stop with exit code 2 if the render takes longer than this, 0.1 to 1e6 seconds "
                              "(default: no limit)")
@@ -76,8 +77,10 @@ def cmd_render(args) -> int:
     out = Path(args.out)
     if out.suffix.lower() != ".png":
         raise PlaygroundError(f"--out {out}: the output must be a .png file")
+    layer = presets.paint_layer(args.preset, values["weather_size"])
     with headless_context(args.backend) as ctx:
         renderer = Renderer(ctx)
+        renderer.set_paint(layer)
         renderer.render_converged(values, size, time=time)  # the whole temporal window of a still view
         path = save_png(renderer.read(), out)
         renderer.release()

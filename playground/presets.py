@@ -113,6 +113,15 @@ def values_for(ref: str | Path | None, *, strict: bool = True) -> dict[str, Any]
     return {**schema.defaults(), **preset.params}
 
 
+def paint_layer(ref: str | Path | None, size: int | None = None):
+    """The preset's painted layer (``NAME.paint.png`` beside it, :mod:`playground.paint`), None if it has none.
+    A broken PNG is refused with one line naming it."""
+    from . import paint
+
+    path = paint.path_for(resolve(ref if ref is not None else DEFAULT_PRESET))
+    return paint.load(path, size) if path.is_file() else None
+
+
 def changed(values: Mapping[str, Any]) -> dict[str, Any]:
     """Only the values that differ from the schema's defaults, as TOML-ready types."""
     out = {}
@@ -123,8 +132,10 @@ def changed(values: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
-def save(path: str | Path, values: Mapping[str, Any], description: str = "", *, overwrite: bool = False) -> Path:
-    """Write a preset of the values that differ from the defaults, atomically.
+def save(path: str | Path, values: Mapping[str, Any], description: str = "", *, overwrite: bool = False,
+         paint=None) -> Path:
+    """Write a preset of the values that differ from the defaults, atomically, and its painted layer
+    ``paint`` (an array of :mod:`playground.paint`) beside it as ``NAME.paint.png`` when given.
 
     Raises :class:`PlaygroundError` if ``path`` exists and ``overwrite`` is False,
     or if it cannot be written; the old file is then untouched.
@@ -135,5 +146,9 @@ def save(path: str | Path, values: Mapping[str, Any], description: str = "", *, 
     if path.exists() and not overwrite:
         raise PlaygroundError(f"{display_path(path)}: already exists; not overwritten")
     text = tomli_w.dumps({"description": description, "params": changed(values)})
+    if paint is not None:
+        from . import paint as painted
+
+        painted.save(paint, painted.path_for(path))
     atomic_write(path, text.encode(), what=display_path(path))
     return path

@@ -111,3 +111,70 @@ def test_a_stable_layer_makes_fewer_clouds(renderer):
     # Measured 0.26 and 0.14: in stable air the thermals need more excess to reach the base (a threshold
     # that ignores the lapse rate gives both 0.26).
     assert qc[1] < 0.7 * qc[0]
+
+
+# -- painting --------------------------------------------------------------------------------------
+
+def test_painting_changes_exactly_the_texels_under_the_brush():
+    from playground import paint
+
+    layer = paint.neutral(SIZE)
+    out = paint.stroke(layer, "coverage", (5.0, 30.0), 3.0, 0.5)
+    # The reference: texel centres (i + 0.5, j + 0.5) within 3 texels of (5, 30) on the periodic tile.
+    c = np.arange(SIZE) + 0.5
+    dx = np.minimum(np.abs(c - 5.0), SIZE - np.abs(c - 5.0))
+    dy = np.minimum(np.abs(c - 30.0), SIZE - np.abs(c - 30.0))
+    under = dx[None, :] ** 2 + dy[:, None] ** 2 <= 9.0
+    assert under[0].any()  # the brush wraps over the top edge
+    changed = (out != layer).any(axis=2)
+    np.testing.assert_array_equal(changed, under)  # a brush without the wrap misses the 6 texels of row 0
+    assert (out[under, 0] == 128 + 64).all() and (out[..., 1:] == layer[..., 1:]).all()
+    erased = paint.stroke(out, "coverage", (5.0, 30.0), 3.0, 0.5, erase=True)
+    np.testing.assert_array_equal(erased, layer)
+
+
+def test_painting_raises_the_map_under_the_brush_in_either_mode(renderer):
+    from playground import paint
+
+    for mode in ("noise", "simulated"):
+        values = _values(weather=mode)
+        renderer.set_paint(None)
+        renderer.render(values, (8, 8), time=2.0)
+        before = renderer.weather_map()
+        layer = paint.stroke(paint.neutral(SIZE), "coverage", (16.0, 16.0), 4.0, 0.4)
+        renderer.set_paint(layer)
+        renderer.render(values, (8, 8), time=2.0)
+        after = renderer.weather_map()
+        under = (layer[..., :2] != 128).any(axis=2)
+        # +0.4 of the range is an offset of round(127 * 0.4) / 127 = 51 / 127 of the coverage, clipped at 1
+        # (102.4 levels; an offset decoded as (v - 128) / 255, the nearest wrong scale, gives 51).
+        want = np.round(np.minimum(before[..., 0] / 255.0 + 51.0 / 127.0, 1.0) * 255.0)
+        # The noise map's texels are 8-bit already: exact. The simulated map adds the paint to its float
+        # coverage before the map is quantised: within one level of the quantised one plus the paint.
+        slack = 0 if mode == "noise" else 1
+        assert np.abs(after[under, 0] - want[under]).max() <= slack
+        np.testing.assert_array_equal(after[~under], before[~under])
+
+
+def test_a_preset_with_a_painted_layer_saves_and_loads_back_identical(tmp_path):
+    from playground import paint, presets
+
+    layer = paint.stroke(paint.neutral(SIZE), "type", (3.0, 7.0), 5.0, 0.7, erase=True)
+    values = _values()
+    path = presets.save(tmp_path / "painted.toml", values, "a painted map", paint=layer)
+    assert (tmp_path / "painted.paint.png").is_file()
+    np.testing.assert_array_equal(presets.paint_layer(path, SIZE), layer)
+    assert presets.values_for(path) == values
+
+
+def test_a_broken_painted_layer_is_refused_in_one_line(tmp_path):
+    from playground import presets
+    from playground.errors import PlaygroundError
+
+    path = presets.save(tmp_path / "broken.toml", _values(), "")
+    (tmp_path / "broken.paint.png").write_bytes(b"\x89PNG\r\n\x1a\nnot really")
+    with pytest.raises(PlaygroundError, match=r"broken\.paint\.png: not a readable PNG painted layer") as info:
+        presets.paint_layer(path, SIZE)
+    assert "\n" not in str(info.value)
+    with pytest.raises(PlaygroundError, match="painted layer is 32x32; expected 64x64"):
+        presets.paint_layer(presets.save(tmp_path / "small.toml", _values(), "", paint=np.full((32, 32, 4), 128, np.uint8)), 64)
