@@ -126,10 +126,10 @@ def default_passes() -> list[Pass]:
         # The weather (docs/weather.md): the simulation steps only when the clock moves; the map it and the
         # painted layer give is rebuilt only when either changed (with weather = noise: the baked map).
         SimulationPass("weather_state", "weather/simulate.frag", size=lambda v: (v["weather_size"],) * 2,
-                       components=4, enabled=_simulated),
+                       components=4, enabled=_simulated, schema_defines=()),
         Pass("weather_map", "weather/weather_map.frag", cached=True, size=lambda v: (v["weather_size"],) * 2,
              inputs={"u_noiseWeather": "noise.weather", "u_simState": "weather_state", "u_paint": "weather.paint"},
-             dtype="f1", repeat_x=True, repeat_y=True),
+             dtype="f1", repeat_x=True, repeat_y=True, schema_defines=("WEATHER",)),
         # Hillaire's atmosphere (docs/atmosphere.md): each table is rebuilt only when what it reads changes.
         Pass("transmittance_lut", "atmosphere/transmittance_lut.frag", size=(256, 64), cached=True,
              enabled=_atmosphere),

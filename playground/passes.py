@@ -207,6 +207,8 @@ class Pass:
     filter : the target texture's filter (LINEAR or NEAREST).
     repeat_x : the target wraps horizontally (an azimuth).
     repeat_y : the target wraps vertically too (a tiling map).
+    schema_defines : the schema's defines the shader reads (None: all of them). A pass that names them
+        keeps one program, and so its cached result, when another define changes.
     """
 
     name: str
@@ -221,6 +223,7 @@ class Pass:
     filter: int = moderngl.LINEAR
     repeat_x: bool = False
     repeat_y: bool = False
+    schema_defines: tuple[str, ...] | None = None
     #: times the pass has run (a cached pass: times its inputs changed)
     runs: int = field(default=0, init=False)
     #: version of its published texture, counted up on each run (what cached passes after it key on)

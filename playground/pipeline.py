@@ -287,8 +287,10 @@ class Renderer:
         return self._program_of(p, values, p.extra_defines(values) if extra is None else extra)
 
     def _program_of(self, p: Pass, values: Mapping[str, Any], extra: Mapping[str, int]) -> moderngl.Program:
-        return self.programs.get(self.glsl_root / VERTEX, self.glsl_root / p.fragment,
-                                 {**schema.defines(values), **extra})
+        defines = schema.defines(values)
+        if p.schema_defines is not None:
+            defines = {name: defines[name] for name in p.schema_defines}
+        return self.programs.get(self.glsl_root / VERTEX, self.glsl_root / p.fragment, {**defines, **extra})
 
     def validate(self, key: tuple, program: moderngl.Program) -> None:
         """Check a rebuilt program before it replaces the last good one (the ProgramCache calls it).
