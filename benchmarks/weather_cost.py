@@ -4,6 +4,9 @@ Each round renders one frame of each of three: ``noise``; ``simulated`` with the
 frame (time_speed 60, one second a frame: a simulation step and a weather-map rebuild every frame, more than
 live play at that speed); and ``simulated`` with the clock still (no step: the same clouds, so the
 difference of the two simulated columns is the simulation's own cost; the noise column has other clouds).
+The still frame saves more than the simulation: a frame whose clouds moved also redraws the cloud shadow map
+and the tables that read it, as a noise frame with the wind does. So the script also times each pass's draws
+(with a finish on each side) in advancing simulated frames: the simulation's own share is its two passes.
 Run: ``python3 benchmarks/weather_cost.py [rounds]``.
 """
 
@@ -40,5 +43,37 @@ def main(rounds: int = 6) -> None:
           f"simulated against noise {100 * (med['simulated'] / med['noise'] - 1):+.1f} %; simulation steps {steps}")
 
 
+def per_pass(rounds: int = 6) -> None:
+    """Milliseconds per pass in advancing simulated frames, each draw timed between two finishes."""
+    import collections
+
+    ctx = context()
+    renderer = Renderer(ctx)
+    values = schema.override(presets.values_for(None), {"weather": "simulated"}, "bench")
+    spent = collections.defaultdict(float)
+    draw = Renderer.draw_pass
+
+    def timed(self, p, program, uniforms, fbo):
+        ctx.finish()
+        start = time.perf_counter()
+        draw(self, p, program, uniforms, fbo)
+        ctx.finish()
+        spent[p.name] += time.perf_counter() - start
+
+    renderer.render(values, (640, 360), time=0.0)
+    Renderer.draw_pass = timed
+    try:
+        for i in range(1, rounds + 1):
+            renderer.render(values, (640, 360), time=float(i), frame=i)
+    finally:
+        Renderer.draw_pass = draw
+    total = sum(spent.values())
+    own = spent["weather_state"] + spent["weather_map"]
+    print(", ".join(f"{k} {1e3 * t / rounds:.1f}" for k, t in spent.items()) + " ms a frame; "
+          f"the simulation's passes {1e3 * own / rounds:.1f} ms, {100 * own / total:.1f} % of the frame")
+
+
 if __name__ == "__main__":
-    main(int(sys.argv[1]) if len(sys.argv) > 1 else 6)
+    rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 6
+    main(rounds)
+    per_pass(rounds)
