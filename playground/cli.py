@@ -24,7 +24,9 @@ from pathlib import Path
 from . import GLSL_ROOT, presets, schema
 from .errors import PlaygroundError
 from .files import remove_stale_temporaries
-from .options import DEFAULT_SIZE, TIME_RANGE, TIMEOUT_RANGE, parse_seconds as _seconds, parse_size as _size, values_from_args
+from .options import (DEFAULT_SIZE, SPP_RANGE, TIME_RANGE, TIMEOUT_RANGE, parse_count, parse_seconds as _seconds,
+                      parse_size as _size, values_from_args)
+from .still import render_radiance, render_still, save_npy
 
 def _add_scene_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--preset", metavar="NAME|FILE", help=f"a preset name from presets/ or a .toml file (default: {presets.DEFAULT_PRESET})")
@@ -48,7 +50,11 @@ def build_parser() -> argparse.ArgumentParser:
                         help="stop with exit code 2 if the render takes longer than this, 0.1 to 1e6 seconds "
                              "(default: no limit)")
     render.add_argument("--view", help=f"the final image or one term alone: {', '.join(schema.VIEWS)}")
-    render.add_argument("--out", default="out/render.png", help="output PNG (default out/render.png; folders are created)")
+    render.add_argument("--out", default="out/render.png",
+                        help="output PNG, or .npy for the linear radiance as HxWx3 float32 (default out/render.png; "
+                             "folders are created)")
+    render.add_argument("--truth", action="store_true", help="the path-traced truth (render_mode=path-traced)")
+    render.add_argument("--spp", default="64", help="path-traced samples per pixel, 1 to 100000 (default 64)")
 
     bench = sub.add_parser("bench", help="time each rung of the optimisation ladder")
     _add_scene_options(bench)
@@ -72,16 +78,23 @@ def cmd_render(args) -> int:
     from .pipeline import Renderer, save_png
 
     values = values_from_args(args)
+    if args.truth:
+        values = schema.override(values, {"render_mode": "path-traced"}, "--truth")
     size, time = _size(args.size), _seconds("--time", args.time, TIME_RANGE)
+    spp = parse_count("--spp", args.spp, SPP_RANGE)
     out = Path(args.out)
-    if out.suffix.lower() != ".png":
-        raise PlaygroundError(f"--out {out}: the output must be a .png file")
+    if out.suffix.lower() not in (".png", ".npy"):
+        raise PlaygroundError(f"--out {out}: the output must be a .png or .npy file")
     with headless_context(args.backend) as ctx:
         renderer = Renderer(ctx)
-        renderer.render_converged(values, size, time=time)  # the whole temporal window of a still view
-        path = save_png(renderer.read(), out)
+        if out.suffix.lower() == ".npy":
+            path = save_npy(render_radiance(renderer, values, size, time=time, spp=spp), out)
+        else:
+            render_still(renderer, values, size, time=time, spp=spp)
+            path = save_png(renderer.read(), out)
         renderer.release()
-    print(f"wrote {path} ({size[0]}x{size[1]}, view {values['view']})")
+    print(f"wrote {path} ({size[0]}x{size[1]}, view {values['view']}, {values['render_mode']}"
+          + (f", {spp} spp)" if values["render_mode"] == "path-traced" else ")"))
     return 0
 
 

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, Mapping
 import moderngl
 
 from .passes import Pass, Size
+from .truth import path_traced, truth_passes
 
 if TYPE_CHECKING:  # pragma: no cover
     from .pipeline import Renderer
@@ -100,7 +101,10 @@ class PresentPass(Pass):
     """Into the caller's output: the upsample, the sky, exposure, tone mapping, sRGB."""
 
     def extra_defines(self, values: Mapping[str, Any], frame: Frame | None = None) -> dict[str, int]:
-        return {"UPSAMPLE": int(RENDER_SCALES[values["render_scale"]] > 1)}
+        upsample = not path_traced(values) and RENDER_SCALES[values["render_scale"]] > 1
+        # A float output (--out FILE.npy) receives linear radiance: no exposure, tone mapping or sRGB.
+        linear = frame is not None and frame.output.color_attachments[0].dtype == "f4"
+        return {"UPSAMPLE": int(upsample), "LINEAR_OUTPUT": int(linear)}
 
     def output(self, renderer: "Renderer", frame: Frame) -> moderngl.Framebuffer:
         return frame.output
@@ -110,9 +114,14 @@ def _atmosphere(values: Mapping[str, Any]) -> bool:
     return bool(values["atmosphere"])
 
 
+def _real_time(values: Mapping[str, Any]) -> bool:
+    return not path_traced(values)
+
+
 def default_passes() -> list[Pass]:
     """The frame, in order: the atmosphere's look-up tables (cached), the cloud shadow map, the
-    aerial-perspective volume, clouds, resolve, present."""
+    aerial-perspective volume, clouds and resolve (real-time) or truth and its mean (path-traced),
+    present."""
     noise = {"u_baseNoise": "noise.base", "u_detailNoise": "noise.detail", "u_weatherMap": "noise.weather"}
     transmittance = {"u_transmittanceLut": "transmittance_lut"}
     scattering = {**transmittance, "u_multiScatteringLut": "multiscattering_lut"}
@@ -137,8 +146,11 @@ def default_passes() -> list[Pass]:
         CloudsPass("clouds", "render/clouds.frag",
                    inputs={**noise, "u_blueNoiseTexture": "blue_noise", **transmittance, **shadow,
                            "u_skyAmbientLut": "sky_ambient_lut", "u_aerialPerspectiveLut": "aerial_perspective_lut"},
-                   size=Size.RENDER),
-        ResolvePass("resolve", "render/resolve.frag", inputs={"u_depth": "depth"}, size=Size.RENDER),
+                   size=Size.RENDER, enabled=_real_time),
+        ResolvePass("resolve", "render/resolve.frag", inputs={"u_depth": "depth"}, size=Size.RENDER,
+                    enabled=_real_time),
+        # Or the path-traced truth of the same clouds (playground/truth.py), in the resolve's place.
+        *truth_passes(),
         PresentPass("present", "render/present.frag",
                     inputs={"u_clouds": "resolve", **shadow, **transmittance,
                             "u_skyViewLut": "sky_view_lut", "u_skyAmbientLut": "sky_ambient_lut",

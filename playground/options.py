@@ -39,6 +39,22 @@ def parse_seconds(flag: str, text: str, bounds: tuple[float, float]) -> float:
     return value
 
 
+#: the range of --spp, path-traced samples per pixel
+SPP_RANGE = (1, 100000)
+
+
+def parse_count(flag: str, text: str, bounds: tuple[int, int]) -> int:
+    """An integer flag's value; anything else, or a value outside ``bounds``, is refused."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise PlaygroundError(f"{flag} {schema.clip(text)}: expected an integer") from None
+    lo, hi = bounds
+    if not lo <= value <= hi:
+        raise PlaygroundError(f"{flag} {value}: expected {lo} to {hi}")
+    return value
+
+
 def values_from_args(args: argparse.Namespace) -> dict:
     """Preset, then ``--view``, then every ``--set``, all checked against the schema."""
     values = presets.values_for(args.preset)

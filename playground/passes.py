@@ -267,5 +267,8 @@ class Pass:
         """Make a cached pass run again on the next frame (its target was released)."""
         self._key = None
 
+    def release(self) -> None:
+        """Release what the pass holds of its own (the renderer releases the targets it made)."""
+
     def where(self, glsl_root) -> str:
         return display_path(glsl_root / self.fragment)

@@ -524,7 +524,10 @@ class Renderer:
         elif name == "depth":
             texture = self._depth
         else:
-            texture = self._targets["resolve" if name == "resolved" else name].texture
+            if name == "resolved":  # the window's mean, or the path tracer's
+                traced = self._last is not None and self._last.values["render_mode"] == "path-traced"
+                name = "truth_mean" if traced else "resolve"
+            texture = self._targets[name].texture
         width, height = texture.size
         data = np.frombuffer(texture.read(), np.float32).reshape(height, width, texture.components)
         if texture.components < 4:
@@ -541,6 +544,7 @@ class Renderer:
         self._queries.clear()
         for p in self.passes:
             p.forget()
+            p.release()
         self._release_window()
         self._history_key = self._camera = self._last = None
         if self._blue_noise is not None:

@@ -28,7 +28,7 @@ from typing import Any, Iterable, Mapping
 
 from .errors import PlaygroundError
 
-GROUPS = ("model", "noise", "medium", "lighting", "atmosphere", "environment", "phase", "march", "camera", "output")
+GROUPS = ("model", "noise", "medium", "lighting", "atmosphere", "environment", "phase", "march", "truth", "camera", "output")
 _VECTOR_SIZES = {"vec2": 2, "vec3": 3, "vec4": 4, "color": 3}
 
 
@@ -221,6 +221,9 @@ PARAMS: tuple[Param, ...] = (
     _p("ms_a", "float", 0.45, "lighting", "Wrenninge's a: optical-depth attenuation per octave.", 0.0, 1.0, requires={"ms_octaves": (2, 3, 4, 5, 6, 7, 8)}),
     _p("ms_b", "float", 0.55, "lighting", "Wrenninge's b: contribution per octave.", 0.0, 1.0, requires={"ms_octaves": (2, 3, 4, 5, 6, 7, 8)}),
     _p("ms_c", "float", 0.5, "lighting", "Wrenninge's c: phase eccentricity attenuation per octave (1: the talk's form).", 0.0, 1.0, requires={"ms_octaves": (2, 3, 4, 5, 6, 7, 8)}),
+    _p("light_sources", "choice", "sun-and-sky", "lighting",
+       "The lights that reach the clouds: both, the sun alone (its octaves and diffuse light), or the sky alone "
+       "(to compare each term with the path-traced truth).", kind="define", choices=("sun-and-sky", "sun", "sky")),
     _p("powder", "float", 0.0, "lighting", "Schneider's powder: darkens the sunlight of thin parts (edges, creases between heaps) so heaps read dense (0: off).", 0.0, 1.0),
     # -- Atmosphere: Hillaire's physical sky (EGSR 2020; docs/atmosphere.md) -----------------
     _p("atmosphere", "bool", True, "atmosphere",
@@ -315,6 +318,17 @@ PARAMS: tuple[Param, ...] = (
     _p("blue_noise", "bool", True, "march",
        "Blue-noise jitter: b1, b2 offset the sample inside the pixel, b3 inside each segment "
        "(off: the centres of the N-rooks cell and of the sub-segment)."),
+    # -- Truth: the path-traced reference (docs/truth.md) ---------------------------------------
+    _p("render_mode", "choice", "real-time", "truth",
+       "real-time: the ray march; path-traced: the progressive path tracer of the same clouds (the truth), "
+       "refining one sample per pixel per frame while the view is still.", kind="host",
+       choices=("real-time", "path-traced")),
+    _p("truth_max_scattering", "int", 0, "truth",
+       "Most scattering events of a path-traced path (1: single scattering; 0: every order, ended by Russian roulette).",
+       0, 1000, requires={"render_mode": ("path-traced",)}),
+    _p("truth_max_iterations", "int", 16384, "truth",
+       "Most free-path and shadow-ray steps of one path in one frame (a path cut there is counted; llvmpipe stops "
+       "any shader at 65535 loop iterations).", 256, 60000, requires={"render_mode": ("path-traced",)}),
     # -- Camera ----------------------------------------------------------------------------------
     _p("camera_position", "vec3", (-2500.0, 800.0, 0.0), "camera", "Camera position (y is altitude).", -200000.0, 200000.0, unit="m"),
     _p("camera_target", "vec3", (-2500.0, 4500.0, -15000.0), "camera", "Point the camera looks at.", -200000.0, 200000.0, unit="m"),

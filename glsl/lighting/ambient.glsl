@@ -33,6 +33,7 @@
 #include "cloud_transmittance.glsl"
 #include "../shadow/cloud_shadow.glsl"
 #include "../atmosphere/sky_ambient.glsl"
+#include "light_sources.glsl"
 
 // What a ray's ambient light needs, found once where it meets the layer.
 struct Ambient {
@@ -60,12 +61,12 @@ vec3 ambientRadiance(Ambient a, vec3 p, float h) {
     vec2 tau = cloudShadowDepths(a.shadows, p);
     float t = cloudDiffuseTransmittance(tau.x * a.mu);
     vec3 e = sunRadiance() * u_skyAmbientTint;
-    vec3 above = skyAboveRadiance() * e * t
-                 + a.mu / PI * a.sunTop * max(t - exp(-tau.x), 0.0) * beyondOctaves(tau.x) * u_skyAmbientTint;
-    vec3 below = skyBelowRadiance() * e * cloudDiffuseTransmittance((tau.y - tau.x) * a.mu);
+    vec3 above = SKY_LIGHT * skyAboveRadiance() * e * t
+                 + SUN_LIGHT * a.mu / PI * a.sunTop * max(t - exp(-tau.x), 0.0) * beyondOctaves(tau.x) * u_skyAmbientTint;
+    vec3 below = SKY_LIGHT * skyBelowRadiance() * e * cloudDiffuseTransmittance((tau.y - tau.x) * a.mu);
     return 0.5 * (above + below);
 #else
-    return u_ambientColor * u_ambientStrength * mix(u_ambientBottom, 1.0, h);
+    return SKY_LIGHT * u_ambientColor * u_ambientStrength * mix(u_ambientBottom, 1.0, h);
 #endif
 }
 

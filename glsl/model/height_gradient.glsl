@@ -18,3 +18,17 @@ float heightGradient(float type, float h) {
     if (h < 0.0 || h > 1.0) return 0.0;
     return mix(trapezoid(u_stratusGradient, h), trapezoid(u_cumulusGradient, h), type);
 }
+
+// The most trapezoid(g, h) takes for h in [lo, hi]: it rises, stays at 1, then falls, so its
+// largest value on an interval is at the point of the interval nearest its plateau's middle.
+float trapezoidMax(vec4 g, float lo, float hi) {
+    return trapezoid(g, clamp(0.5 * (max(g.y, g.x + 1e-4) + g.z), lo, hi));
+}
+
+// The most heightGradient(type, h) takes for any type and h in [lo, hi] (a mix lies between its ends).
+float heightGradientBound(float lo, float hi) {
+    if (hi < 0.0 || lo > 1.0) return 0.0;
+    lo = max(lo, 0.0);
+    hi = min(hi, 1.0);
+    return max(trapezoidMax(u_stratusGradient, lo, hi), trapezoidMax(u_cumulusGradient, lo, hi));
+}

@@ -37,6 +37,7 @@
 #include "../lighting/cloud_phase.glsl"
 #include "../lighting/multiple_scattering.glsl"
 #include "../lighting/ambient.glsl"
+#include "../lighting/light_sources.glsl"
 #include "../lighting/integration.glsl"
 #include "../atmosphere/aerial_perspective.glsl"
 
@@ -158,7 +159,7 @@ void main() {
   #else
             float tauSun = rho > 0.0 ? marchOpticalDepth(p, sunDir) : 0.0;
   #endif
-            vec3 source = inScatteredSource(p, rho, tauSun, cosTheta, sunlightAt(light, layerFraction(p)), abc);
+            vec3 source = inScatteredSource(p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc);
             float before = state.a;
             state = integrateStep(state, source, sigmaT * rho, dt, HILLAIRE != 0);
             depthSum += ts * (before - state.a);
@@ -185,7 +186,7 @@ void main() {
         float rho = referenceDensity(p);
         float tauSun = referenceOpticalDepth(p, sunDir);
   #endif
-        vec3 source = inScatteredSource(p, rho, tauSun, cosTheta, sunlightAt(light, layerFraction(p)), abc);
+        vec3 source = inScatteredSource(p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc);
         float before = state.a;
         state = integrateStep(state, source, sigmaT * rho, dt, HILLAIRE != 0);
         depthSum += ts * (before - state.a);

@@ -32,7 +32,11 @@ uniform sampler2D u_clouds;      // the resolved window at the render resolution
 
 out vec4 o_color;
 
+// LINEAR_OUTPUT (set by the pipeline): the output is float, and takes the linear radiance as it is.
 vec3 displayed(vec3 radiance) {
+#if LINEAR_OUTPUT
+    return radiance;
+#endif
     radiance *= u_exposure;
 #if TONE_MAPPING == TONE_MAPPING_ACES
     radiance = toneMapAces(radiance);

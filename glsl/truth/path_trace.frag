@@ -1,0 +1,165 @@
+#version 330 core
+// The path tracer: the truth the real-time march approximates, for the same clouds, sun and sky.
+// Each frame adds one path per pixel to running float32 sums (a ping-pong pair of targets):
+//
+//   L = E[ sum over scattering events k of  beta_k T_sun(x_k) p(v_k . l) E_sun(x_k)
+//          + beta_n L_sky(v_n) where the path leaves the layer ]
+//
+// Free paths by delta (Woodcock) tracking against a majorant per chunk of the ray
+// (truth/medium.glsl); at every real collision the path's weight beta takes the single-scattering
+// albedo sigma_s / sigma_t, the sun is reached by next-event estimation through a ratio-tracked
+// shadow ray, and the next direction is drawn from the renderer's own phase function
+// (truth/phase_sampling.glsl); every order, ended by Russian roulette. The sky is the same light
+// the real-time ambient term starts from (atmosphere/sky_ambient.glsl): the upper and lower
+// hemispheres' radiance, where a path escapes. Linear radiance, no air in front of the clouds.
+//
+// One loop does at most u_truthMaxIterations steps (a tentative collision of the path or of its
+// shadow ray, or a new majorant chunk): llvmpipe stops any shader after 65535 iterations in all,
+// so the work per pixel per frame is bounded and a path cut short is counted, not hidden.
+//
+// Output 0: rgb += the path's in-scattered radiance (paths that scattered at least once), a += 1.
+// Output 1: r += 1 where the camera ray left the medium without scattering (its transmittance,
+// so L_final = L + T L_behind), g += 1 for a path cut short.
+//
+// Reference: J. Novak, I. Georgiev, J. Hanika, W. Jarosz, "Monte Carlo methods for volumetric
+// light transport simulation", Eurographics STAR 2018 (delta and ratio tracking); Fong et al.,
+// "Production Volume Rendering", SIGGRAPH 2017 course.
+
+#include "params.glsl"
+#include "../render/camera.glsl"
+#include "../lighting/sun.glsl"
+#include "../lighting/sunlight.glsl"
+#include "../lighting/light_sources.glsl"
+#include "../atmosphere/sky_ambient.glsl"
+#include "random.glsl"
+#include "medium.glsl"
+#include "phase_sampling.glsl"
+
+uniform sampler2D u_previousSum;    // the sums so far (ignored at sample 0)
+uniform sampler2D u_previousExtra;
+uniform int u_truthSample;          // samples already in the sums
+uniform int u_truthSeed;            // another seed: an independent truth
+
+layout(location = 0) out vec4 o_sum;
+layout(location = 1) out vec4 o_extra;
+
+// Shadow rays and paths farther than this from their start have left any medium [m].
+const float FAR = 1e6;
+// Russian roulette: a shadow ray's transmittance, a path's weight below these plays for its life.
+const float SHADOW_ROULETTE = 0.1;
+const float PATH_ROULETTE = 0.25;
+
+// A ray being delta-tracked: origin, direction, distance reached, end of the medium, end of the
+// current majorant chunk and sigma_t times its majorant.
+struct Track {
+    vec3 o;
+    vec3 d;
+    float t;
+    float end;
+    float chunk;
+    float mu;
+};
+
+Track newTrack(vec3 o, vec3 d, float maxDistance) {
+    vec2 seg = truthSegment(o, d, maxDistance);
+    return Track(o, d, seg.x, seg.y, seg.x, 0.0);
+}
+
+// One step of delta tracking: 1 for a tentative collision at the track's t, -1 when it has left
+// the medium, 0 when it only reached the end of a chunk.
+int trackStep(inout Track k, inout uint rng) {
+    if (k.t >= k.chunk) {
+        if (k.t >= k.end) return -1;
+        k.chunk = min(k.t + u_truthChunk, k.end);
+        k.mu = chunkMajorant(k.o + k.d * k.t, k.o + k.d * k.chunk);
+    }
+    float s = k.mu > 0.0 ? -log(1.0 - random01(rng)) / k.mu : FAR;
+    if (k.t + s >= k.chunk) {
+        k.t = k.chunk;
+        return 0;
+    }
+    k.t += s;
+    return 1;
+}
+
+// The sky's radiance toward a path leaving the medium at p along d.
+vec3 skyLight(vec3 p, vec3 d) {
+#if ATMOSPHERE
+    vec3 sky = dot(d, truthUp(p)) > 0.0 ? skyAboveRadiance() : skyBelowRadiance();
+    return SKY_LIGHT * sky * sunRadiance() * u_skyAmbientTint;
+#else
+    return SKY_LIGHT * u_ambientColor * u_ambientStrength;
+#endif
+}
+
+// Russian roulette on w below threshold: 0 with probability 1 - w / threshold, else threshold.
+float roulette(float w, float threshold, inout uint rng) {
+    if (w >= threshold) return w;
+    return random01(rng) * threshold < w ? threshold : 0.0;
+}
+
+void main() {
+    ivec2 pixel = ivec2(gl_FragCoord.xy);
+    uint rng = randomSeed(pixel, u_truthSample + 7919 * u_truthSeed);
+    vec2 uv = (vec2(pixel) + vec2(random01(rng), random01(rng))) / u_resolution;  // a box filter over the pixel
+    vec3 sunDir = sunDirection();
+    float sigmaT = u_sigmaS + u_sigmaA;
+    float albedo = sigmaT > 0.0 ? u_sigmaS / sigmaT : 0.0;
+    int maxEvents = u_truthMaxScattering > 0 ? u_truthMaxScattering : 1 << 30;
+
+    Track path = newTrack(u_cameraPosition, cameraRay(uv), u_maxDistance);
+    Sunlight light = raySunlight(u_cameraPosition + path.d * max(path.t, 0.0), sunDir);
+    Track shadow = path;
+    bool shadowing = false;  // a shadow ray toward the sun is being tracked
+    bool last = false;       // the path scattered its last allowed time: it only attenuates now
+    float sunT = 0.0;        // the shadow ray's transmittance so far
+    float beta = 1.0;        // the path's weight
+    int events = 0;
+    vec3 radiance = vec3(0.0);
+    float primaryT = 0.0;
+    bool done = false;
+    for (int i = 0; i < u_truthMaxIterations && !done; ++i) {
+        if (shadowing) {
+            // Ratio tracking toward the sun.
+            int r = trackStep(shadow, rng);
+            if (r == 1)
+                sunT = roulette(sunT * max(1.0 - sigmaT * truthDensity(shadow.o + shadow.d * shadow.t) / shadow.mu, 0.0),
+                                SHADOW_ROULETTE, rng);
+            if (r != -1 && sunT > 0.0) continue;
+            vec3 p = shadow.o;
+            radiance += beta * sunT * cloudPhase(dot(path.d, sunDir), 1.0) * sunlightAt(light, layerFraction(p));
+            shadowing = false;
+            // The path's next direction from the phase function.
+            float w;
+            vec3 d = samplePhase(path.d, vec3(random01(rng), random01(rng), random01(rng)), w);
+            beta = roulette(beta * w, PATH_ROULETTE, rng);
+            last = events >= maxEvents;
+            path = newTrack(p, d, FAR);
+            done = beta <= 0.0;
+            continue;
+        }
+        int r = trackStep(path, rng);
+        if (r == -1) {
+            if (events == 0) primaryT = 1.0;
+            else radiance += beta * skyLight(path.o + path.d * path.end, path.d);
+            done = true;
+        } else if (r == 1) {
+            vec3 p = path.o + path.d * path.t;
+            float ratio = sigmaT * truthDensity(p) / path.mu;
+            if (last) {
+                beta *= max(1.0 - ratio, 0.0);  // past the last scattering allowed: ratio tracking to the sky
+                done = beta <= 0.0;
+            } else if (random01(rng) < ratio) {
+                events += 1;
+                beta *= albedo;
+                shadow = newTrack(p, sunDir, FAR);
+                sunT = SUN_LIGHT * sunAboveHorizon(p, sunDir);
+                shadowing = true;
+            }
+        }
+    }
+    vec4 sum = u_truthSample > 0 ? texelFetch(u_previousSum, pixel, 0) : vec4(0.0);
+    vec4 extra = u_truthSample > 0 ? texelFetch(u_previousExtra, pixel, 0) : vec4(0.0);
+    o_sum = sum + vec4(radiance, 1.0);
+    o_extra = extra + vec4(primaryT, done ? 0.0 : 1.0, 0.0, 0.0);
+}

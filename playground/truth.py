@@ -1,0 +1,232 @@
+"""The path-traced truth: the passes of ``render_mode = path-traced`` (``glsl/truth/``).
+
+:class:`TruthPass` adds one path per pixel per frame to float32 running sums held in a
+ping-pong pair of targets, and restarts them whenever anything the tracer reads changes (a
+parameter, the size, the time, the noise, the fixture); :class:`TruthMeanPass` divides them
+into the image the present pass composes, in the place of the real-time resolve.
+
+The majorant of delta tracking comes from :func:`coverage_majorant`, a small texture baked
+here from the weather map, and from the height profile in GLSL (``glsl/truth/medium.glsl``).
+A :class:`Fixture` replaces the clouds by a density grid in a box, for the analytic and the
+Mitsuba tests.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Mapping
+
+import moderngl
+import numpy as np
+
+from .passes import Pass, Size
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .pipeline import Renderer
+
+#: Weather-map texels per side of one majorant cell.
+MAJORANT_CELL_TEXELS = 8
+#: Parameters the tracer does not read (the present pass's, the real-time march's host settings).
+_NOT_TRACED = ("exposure", "tone_mapping", "upsample_filter", "view", "render_scale", "taa_frames")
+
+
+@dataclass(frozen=True)
+class Fixture:
+    """A density grid in an axis-aligned box, traced instead of the clouds.
+
+    ``density`` is indexed ``[z, y, x]`` (x fastest, as 3-D textures are laid out); voxel
+    ``(i, j, k)`` holds rho over its cell of the box (nearest filtering).
+    """
+
+    density: np.ndarray
+    box_min: tuple[float, float, float]
+    box_max: tuple[float, float, float]
+
+    def key(self) -> tuple:
+        return (self.density.shape, hash(np.ascontiguousarray(self.density, np.float32).tobytes()),
+                tuple(self.box_min), tuple(self.box_max))
+
+
+def coverage_majorant(weather_r: np.ndarray, cell: int = MAJORANT_CELL_TEXELS) -> np.ndarray:
+    """The largest coverage noise each chunk starting in a cell can meet: (cells, cells) float32.
+
+    ``weather_r``: the weather map's coverage channel in [0, 1], (size, size), tiling. Bilinear
+    filtering at a point mixes the texels around it, so each texel first takes the largest of its
+    3x3 neighbours; each cell then takes the largest of its texels, and of its 3x3 neighbouring
+    cells, since a chunk no longer than a cell's width ends at most one cell away.
+    """
+    size = weather_r.shape[0]
+    if size % cell or weather_r.shape[1] != size:
+        raise ValueError(f"the weather map ({weather_r.shape}) must be square and a multiple of {cell} texels")
+    m = _dilate(weather_r.astype(np.float32))
+    cells = m.reshape(size // cell, cell, size // cell, cell).max(axis=(1, 3))
+    return _dilate(cells)
+
+
+def _dilate(a: np.ndarray) -> np.ndarray:
+    """Each element the largest of its 3x3 neighbourhood, wrapping (the maps tile)."""
+    out = a.copy()
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            out = np.maximum(out, np.roll(np.roll(a, dy, 0), dx, 1))
+    return out
+
+
+@dataclass
+class _Buffers:
+    """One side of the ping-pong pair: the sums (rgb, samples) and the extras (transmittance, cut)."""
+
+    sum: moderngl.Texture
+    extra: moderngl.Texture
+    fbo: moderngl.Framebuffer
+
+    def release(self) -> None:
+        self.fbo.release()
+        self.sum.release()
+        self.extra.release()
+
+
+@dataclass
+class TruthPass(Pass):
+    """One path per pixel added to the running sums; the sums restart when what they trace changes."""
+
+    #: a density grid traced instead of the clouds (tests), or None
+    fixture: Fixture | None = None
+    #: another seed gives an independent truth (its own noise)
+    seed: int = 0
+    #: paths in the sums so far
+    samples: int = field(default=0, init=False)
+    _buffers: list = field(default_factory=list, init=False, repr=False)
+    _write: int = field(default=0, init=False)
+    _trace_key: Any = field(default=None, init=False, repr=False)
+    _majorant: moderngl.Texture | None = field(default=None, init=False, repr=False)
+    _majorant_key: Any = field(default=None, init=False, repr=False)
+    _fixture_texture: moderngl.Texture | None = field(default=None, init=False, repr=False)
+    _fixture_key: Any = field(default=None, init=False, repr=False)
+
+    def extra_defines(self, values: Mapping[str, Any], frame=None) -> dict[str, int]:
+        return {"TRUTH_FIXTURE": int(self.fixture is not None)}
+
+    def restart(self) -> None:
+        """Forget the sums: the next frame is the first sample."""
+        self.samples = 0
+
+    def _key_of(self, renderer: "Renderer", frame) -> tuple:
+        values = tuple((k, _hashable(v)) for k, v in sorted(frame.values.items()) if k not in _NOT_TRACED)
+        fixture = self.fixture.key() if self.fixture is not None else None
+        return (values, tuple(frame.size), frame.uniforms["u_time"], frame.versions.get("noise.weather"),
+                fixture, self.seed)
+
+    def output(self, renderer: "Renderer", frame) -> moderngl.Framebuffer:
+        size = tuple(frame.size)
+        if not self._buffers or self._buffers[0].sum.size != size:
+            self.release()
+            self._buffers = [self._make(renderer, size) for _ in range(2)]
+        key = self._key_of(renderer, frame)
+        if key != self._trace_key:
+            self._trace_key = key
+            self.restart()
+        return self._buffers[self._write].fbo
+
+    @staticmethod
+    def _make(renderer: "Renderer", size) -> _Buffers:
+        textures = []
+        for _ in range(2):
+            tex = renderer.ctx.texture(size, 4, dtype="f4")
+            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            textures.append(tex)
+        return _Buffers(textures[0], textures[1], renderer.ctx.framebuffer(textures))
+
+    def extra_uniforms(self, renderer: "Renderer", frame, first_unit: int) -> dict[str, Any]:
+        read = self._buffers[1 - self._write]
+        read.sum.use(first_unit)
+        read.extra.use(first_unit + 1)
+        out = {"u_previousSum": first_unit, "u_previousExtra": first_unit + 1,
+               "u_truthSample": self.samples, "u_truthSeed": int(self.seed)}
+        if self.fixture is None:
+            majorant, chunk = self._coverage_majorant(renderer, frame)
+            majorant.use(first_unit + 2)
+            out.update(u_truthMajorant=first_unit + 2, u_truthChunk=chunk)
+        else:
+            self._fixture_density(renderer).use(first_unit + 2)
+            f = self.fixture
+            diagonal = float(np.linalg.norm(np.subtract(f.box_max, f.box_min)))
+            out.update(u_fixtureDensity=first_unit + 2, u_fixtureMin=tuple(map(float, f.box_min)),
+                       u_fixtureMax=tuple(map(float, f.box_max)),
+                       u_fixtureMajorant=float(np.max(f.density)), u_truthChunk=diagonal)
+        return out
+
+    def _coverage_majorant(self, renderer: "Renderer", frame) -> tuple[moderngl.Texture, float]:
+        weather = frame.textures["noise.weather"]
+        key = (frame.versions.get("noise.weather"), weather.size)
+        if key != self._majorant_key:
+            if self._majorant is not None:
+                self._majorant.release()
+            w, h = weather.size
+            r = np.frombuffer(weather.read(), np.uint8).reshape(h, w, 4)[..., 0] / np.float32(255.0)
+            cells = coverage_majorant(r)
+            tex = renderer.ctx.texture(cells.shape[::-1], 1, np.ascontiguousarray(cells, np.float32).tobytes(), dtype="f4")
+            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            tex.repeat_x = tex.repeat_y = True
+            self._majorant, self._majorant_key = tex, key
+        cells = self._majorant.size[0]
+        return self._majorant, float(frame.values["coverage_scale"]) / cells
+
+    def _fixture_density(self, renderer: "Renderer") -> moderngl.Texture:
+        key = self.fixture.key()
+        if key != self._fixture_key:
+            if self._fixture_texture is not None:
+                self._fixture_texture.release()
+            d = np.ascontiguousarray(self.fixture.density, np.float32)
+            tex = renderer.ctx.texture3d(d.shape[::-1], 1, d.tobytes(), dtype="f4")
+            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            tex.repeat_x = tex.repeat_y = tex.repeat_z = False
+            self._fixture_texture, self._fixture_key = tex, key
+        return self._fixture_texture
+
+    def publish(self, frame, fbo: moderngl.Framebuffer) -> None:
+        frame.textures["truth"], frame.textures["truth.extra"] = fbo.color_attachments
+
+    def ran(self, key) -> None:
+        super().ran(key)
+        self.samples += 1
+        self._write = 1 - self._write
+
+    def release(self) -> None:
+        for b in self._buffers:
+            b.release()
+        self._buffers = []
+        for tex in (self._majorant, self._fixture_texture):
+            if tex is not None:
+                tex.release()
+        self._majorant = self._fixture_texture = None
+        self._majorant_key = self._fixture_key = self._trace_key = None
+        self.samples = 0
+
+
+class TruthMeanPass(Pass):
+    """The sums' mean, (radiance, transmittance), published as what the present pass composes."""
+
+    def publish(self, frame, fbo: moderngl.Framebuffer) -> None:
+        super().publish(frame, fbo)
+        frame.textures["resolve"] = fbo.color_attachments[0]
+
+
+def path_traced(values: Mapping[str, Any]) -> bool:
+    return values["render_mode"] == "path-traced"
+
+
+def truth_passes() -> list[Pass]:
+    """The tracer and its mean, enabled in ``render_mode = path-traced``."""
+    noise = {"u_baseNoise": "noise.base", "u_detailNoise": "noise.detail", "u_weatherMap": "noise.weather"}
+    return [
+        TruthPass("truth", "truth/path_trace.frag",
+                  inputs={**noise, "u_transmittanceLut": "transmittance_lut", "u_skyAmbientLut": "sky_ambient_lut"},
+                  size=Size.OUTPUT, enabled=path_traced),
+        TruthMeanPass("truth_mean", "truth/mean.frag", inputs={"u_truthSum": "truth", "u_truthExtra": "truth.extra"},
+                      size=Size.OUTPUT, enabled=path_traced, filter=moderngl.NEAREST),
+    ]
+
+
+def _hashable(value: Any) -> Any:
+    return tuple(value) if isinstance(value, (list, tuple)) else value
