@@ -1,0 +1,168 @@
+"""The path-traced truth against closed forms: a homogeneous slab's transmittance, its single
+scattering, the optically thin limit of every order; the majorant of delta tracking against
+the density it must bound."""
+
+import math
+
+import moderngl
+import numpy as np
+import pytest
+
+from playground import schema
+from playground.noise import NoiseTextures
+from playground.pipeline import Renderer
+from playground.probe import context, evaluate
+from playground.truth import Fixture, coverage_majorant
+
+from render_helpers import fast_values
+
+#: A slab 20 km wide (the camera sees only its middle), its top at y = H.
+SLAB_HALF_WIDTH = 20000.0
+E_SUN = 3.0
+
+
+def slab_values(**changes):
+    """A slab lit by the sun alone (no air, no sky), Henyey-Greenstein g = 0.6, seen from above."""
+    base = dict(atmosphere=False, cloud_shadows=False, light_sources="sun", render_mode="path-traced",
+                phase_function="hg", hg_g=0.6, sun_intensity=E_SUN, sun_elevation=40.0, sun_azimuth=150.0,
+                camera_position=(0.0, 1500.0, 0.0), camera_target=(0.0, 0.0, -300.0), fov=20.0)
+    return fast_values(**{**base, **changes})
+
+
+@pytest.fixture(scope="module")
+def tracer():
+    r = Renderer(context())
+    yield r
+    r.release()
+
+
+def trace_slab(tracer, values, thickness, rho=1.0, size=(16, 16), spp=64):
+    """The slab's mean (in-scattered radiance, transmittance) per pixel after ``spp`` paths."""
+    truth = tracer.pass_named("truth")
+    truth.fixture = Fixture(np.full((1, 1, 1), rho, np.float32), (-SLAB_HALF_WIDTH, 0.0, -SLAB_HALF_WIDTH),
+                            (SLAB_HALF_WIDTH, thickness, SLAB_HALF_WIDTH))
+    for k in range(spp):
+        tracer.render(values, size, frame=k)
+    assert truth.samples == spp
+    return tracer.read_float("resolved")
+
+
+def view_directions(values, size):
+    """The pinhole camera's unit ray through each pixel's centre, (h, w, 3), top row first."""
+    w, h = size
+    pos, target = np.array(values["camera_position"]), np.array(values["camera_target"])
+    forward = (target - pos) / np.linalg.norm(target - pos)
+    right = np.cross(forward, [0.0, 1.0, 0.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    half = math.tan(math.radians(values["fov"]) / 2)
+    x = ((np.arange(w) + 0.5) / w * 2 - 1) * w / h * half
+    y = ((np.arange(h) + 0.5) / h * 2 - 1) * half
+    d = forward + x[None, :, None] * right + y[::-1, None, None] * up
+    return d / np.linalg.norm(d, axis=-1, keepdims=True)
+
+
+def sun_direction(values):
+    el, az = math.radians(values["sun_elevation"]), math.radians(values["sun_azimuth"])
+    return np.array([math.sin(az) * math.cos(el), math.sin(el), -math.cos(az) * math.cos(el)])
+
+
+def hg(mu, g):
+    return (1 - g * g) / (4 * math.pi * (1 + g * g - 2 * g * mu) ** 1.5)
+
+
+def test_slab_transmittance_is_beer_lambert(tracer):
+    values = slab_values(sigma_s=0.009, sigma_a=0.001)
+    thickness = 100.0  # tau = 1 straight down
+    got = trace_slab(tracer, values, thickness)[..., 3]
+    mu_v = -view_directions(values, (16, 16))[..., 1]
+    want = np.exp(-0.01 * thickness / mu_v)
+    # Binomial noise of 64 x 256 paths: 0.3 % of the mean. Measured: 0.9994 of the closed form;
+    # with sigma_a left out of sigma_t and the majorant (the nearest wrong code) 1.109.
+    assert got.mean() == pytest.approx(want.mean(), rel=0.02)
+
+
+def test_slab_single_scattering_closed_form(tracer):
+    """L1 = E w p(theta) mu_s / (mu_s + mu_v) (1 - exp(-tau (1/mu_v + 1/mu_s))), tau = sigma_t rho H."""
+    values = slab_values(sigma_s=0.018, sigma_a=0.002, truth_max_scattering=1)
+    thickness, sigma_t, albedo = 100.0, 0.02, 0.9
+    got = trace_slab(tracer, values, thickness)[..., :3]
+    d = view_directions(values, (16, 16))
+    l = sun_direction(values)
+    mu_v, mu_s, tau = -d[..., 1], l[1], sigma_t * thickness
+    want = E_SUN * albedo * hg(d @ l, 0.6) * mu_s / (mu_s + mu_v) * (1 - np.exp(-tau * (1 / mu_v + 1 / mu_s)))
+    # A mean over 256 pixels of 64 paths each. Measured: 1.005 of the closed form; with the phase
+    # function of the reversed direction (p(-cos), the nearest wrong code) 11.8.
+    assert got[..., 0].mean() == pytest.approx(want.mean(), rel=0.04)
+    np.testing.assert_allclose(got[..., 0], got[..., 2], rtol=1e-5)  # a grey medium in white light
+
+
+def test_optically_thin_limit_of_every_order(tracer):
+    """Every order at tau = 0.02: L -> E w p(theta) tau / mu_v, the first order in tau."""
+    values = slab_values(sigma_s=0.001, sigma_a=0.001)  # albedo 0.5, so a lost albedo doubles it
+    thickness = 10.0
+    got = trace_slab(tracer, values, thickness, size=(32, 32), spp=96)[..., 0]
+    d = view_directions(values, (32, 32))
+    mu_v = -d[..., 1]
+    tau = 0.002 * thickness
+    want = E_SUN * 0.5 * hg(d @ sun_direction(values), 0.6) * tau / mu_v
+    # 2 % of paths collide: the mean of 98304 paths has about 2.4 % noise, and the second order in
+    # tau adds about 1 %. Measured: 1.020 of the limit; without the albedo at each collision (the
+    # nearest wrong code) 2.12.
+    assert got.mean() == pytest.approx(want.mean(), rel=0.08)
+
+
+def test_coverage_majorant_bounds_every_reachable_texel():
+    rng = np.random.default_rng(3)
+    weather = rng.random((32, 32)).astype(np.float32)
+    cells = coverage_majorant(weather, cell=8)
+    assert cells.shape == (4, 4)
+    # Independent: for each cell, the largest texel within 8 + 1 texels of it, wrapping.
+    for cy in range(4):
+        for cx in range(4):
+            ys = np.arange(cy * 8 - 9, cy * 8 + 17) % 32
+            xs = np.arange(cx * 8 - 9, cx * 8 + 17) % 32
+            assert cells[cy, cx] == weather[np.ix_(ys, xs)].max()
+    # Without the texel dilation (the nearest wrong code) cell (0, 0) holds 0.99709 for 0.99910.
+
+
+def test_chunk_majorant_bounds_the_density_along_its_chunk():
+    """chunkMajorant(a, b) >= sigma_t rho at every point of the chunk, for the clouds themselves."""
+    values = fast_values(coverage=0.8, coverage_shape=0.5, anvil_bias=0.6)
+    ctx = context()
+    noise = NoiseTextures.create(ctx, values)
+    w, h = noise.weather.size
+    r = np.frombuffer(noise.weather.read(), np.uint8).reshape(h, w, 4)[..., 0] / np.float32(255.0)
+    cells = coverage_majorant(r)
+    tex = ctx.texture(cells.shape[::-1], 1, cells.astype(np.float32).tobytes(), dtype="f4")
+    tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+    tex.repeat_x = tex.repeat_y = True
+    chunk = values["coverage_scale"] / cells.shape[0]
+    try:
+        rng = np.random.default_rng(5)
+        n, k = 2048, 12
+        a = np.stack([rng.uniform(-40000, 40000, n), rng.uniform(1000, 4500, n), rng.uniform(-40000, 40000, n)], 1)
+        d = rng.normal(size=(n, 3))
+        d /= np.linalg.norm(d, axis=1, keepdims=True)
+        b = a + d * chunk * rng.uniform(0.2, 1.0, (n, 1))
+        uniforms = {**schema.uniforms(values), "u_time": 0.0, "u_truthChunk": chunk,
+                    "u_detailMinimum": noise.detail_minimum}
+        textures = {"u_baseNoise": noise.base, "u_detailNoise": noise.detail, "u_weatherMap": noise.weather,
+                    "u_truthMajorant": tex}
+        defines = schema.defines(values)
+        bound = evaluate("chunkMajorant(vec3(ax, ay, az), vec3(bx, by, bz))", includes=["truth/medium.glsl"],
+                         uniforms=uniforms, textures=textures, defines=defines,
+                         ax=a[:, 0], ay=a[:, 1], az=a[:, 2], bx=b[:, 0], by=b[:, 1], bz=b[:, 2])
+        s = np.linspace(0, 1, k)
+        p = (a[:, None, :] + (b - a)[:, None, :] * s[None, :, None]).reshape(-1, 3)
+        rho = evaluate("(u_sigmaS + u_sigmaA) * cloudDensity(vec3(x, y, z))", includes=["truth/medium.glsl"],
+                       uniforms=uniforms, textures=textures, defines=defines, x=p[:, 0], y=p[:, 1], z=p[:, 2])
+        densest = rho.reshape(n, k).max(axis=1)
+        assert (densest > 0).sum() > 200  # the chunks meet cloud
+        assert np.all(densest <= bound * (1 + 1e-5) + 1e-9)
+        # Measured: no violation in 602 clouded chunks (the bound is a median 3.2x the densest point
+        # met); with the height profile's bound taken at the chunk's upper end only (the nearest
+        # wrong code) 165 chunks exceed it.
+    finally:
+        tex.release()
+        noise.release()
