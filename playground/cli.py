@@ -4,6 +4,7 @@
 ``playground run``           the live window (GLFW + Dear ImGui)
 ``playground render``        one frame, headless, to a PNG
 ``playground bench``         the optimisation ladder, timed
+``playground compare``       the real-time image against the path-traced truth, term by term
 ``playground presets``       the presets, one line each
 ``playground params``        every parameter of the schema
 ``playground shader --expand FILE``  a shader with its includes expanded
@@ -62,6 +63,14 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--json", metavar="FILE", help="write the table as JSON")
     bench.add_argument("--out-dir", default="out/bench", help="folder for each rung's image (default out/bench)")
     bench.add_argument("--frames", type=int, default=5, help="timed frames per rung after warm-up (default 5)")
+
+    compare = sub.add_parser("compare", help="the real-time image against the path-traced truth, term by term")
+    _add_scene_options(compare)
+    compare.add_argument("--size", default="160x90", help="render size WxH (default 160x90)")
+    compare.add_argument("--spp", default="16", help="the truth's samples per pixel, 1 to 100000 (default 16)")
+    compare.add_argument("--json", metavar="FILE", help="write the rows (term, rmse, bias, worst_block) as JSON")
+    compare.add_argument("--out-dir", default="out/compare", help="folder for the side-by-side and difference PNGs "
+                                                                  "(default out/compare)")
 
     sub.add_parser("presets", help="list the presets")
     params = sub.add_parser("params", help="list every parameter")
@@ -135,6 +144,12 @@ def cmd_run(args) -> int:
     from .window import run_window
 
     return run_window(preset=args.preset, size=_size(args.size))
+
+
+def cmd_compare(args) -> int:
+    from .compare import run_compare
+
+    return run_compare(args)
 
 
 def cmd_bench(args) -> int:
