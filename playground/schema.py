@@ -318,7 +318,7 @@ PARAMS: tuple[Param, ...] = (
     _p("blue_noise", "bool", True, "march",
        "Blue-noise jitter: b1, b2 offset the sample inside the pixel, b3 inside each segment "
        "(off: the centres of the N-rooks cell and of the sub-segment)."),
-    # -- Truth: the path-traced reference (docs/truth.md) ---------------------------------------
+    # -- Truth: the path-traced reference (README, 'Ground truth') ---------------------------------------
     _p("render_mode", "choice", "real-time", "truth",
        "real-time: the ray march; path-traced: the progressive path tracer of the same clouds (the truth), "
        "refining one sample per pixel per frame while the view is still.", kind="host",

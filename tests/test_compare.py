@@ -1,0 +1,73 @@
+"""playground compare's measures against numpy, the light_sources switch that isolates its terms,
+the truth's restart on a change, and the CLI's --truth / --out FILE.npy."""
+
+import numpy as np
+import pytest
+
+from playground import cli
+from playground.compare import BLOCK, errors, luminance
+
+from render_helpers import fast_values, renderer
+
+
+def test_errors_are_block_mean_luminance_over_cloud_blocks():
+    rng = np.random.default_rng(1)
+    truth = rng.uniform(0.5, 1.5, (32, 48, 3)).astype(np.float32)
+    real = truth * 1.1
+    real[:16, :16] = truth[:16, :16] * 0.5  # one block darker by half
+    cloud = np.array([[True, True, True], [True, True, False]])
+    row = errors("t", real, truth, cloud)
+    # Independent: the block means by loops.
+    y_rt, y_tr = luminance(real), luminance(truth)
+    d, t = [], []
+    for by in range(2):
+        for bx in range(3):
+            if cloud[by, bx]:
+                t.append(y_tr[by * BLOCK:(by + 1) * BLOCK, bx * BLOCK:(bx + 1) * BLOCK].mean())
+                d.append(y_rt[by * BLOCK:(by + 1) * BLOCK, bx * BLOCK:(bx + 1) * BLOCK].mean() - t[-1])
+    d, t = np.array(d), np.array(t)
+    assert row.rmse == pytest.approx(np.sqrt(np.mean(d ** 2)) / t.mean(), rel=1e-5)
+    assert row.bias == pytest.approx(d.mean() / t.mean(), rel=1e-5)
+    assert row.worst_block == pytest.approx(0.5, rel=1e-4)
+    # The block left out (False) would add a 10 % block: with it counted (the nearest wrong code,
+    # every block counted) the bias is -0.0016 instead of -0.0204.
+    assert row.bias == pytest.approx(-0.0204, abs=0.002)
+
+
+def test_light_sources_split_the_real_time_image_into_sun_and_sky():
+    r = renderer()
+
+    def term(view, sources):
+        r.render_converged(fast_values(view=view, light_sources=sources), (32, 18))
+        return r.read_float("resolved")[..., :3]
+
+    both, sun, sky = (term("ambient", s) for s in ("sun-and-sky", "sun", "sky"))
+    assert both.max() > 0 and sun.max() > 0 and sky.max() > 0
+    # Light adds up: the two switches' terms sum to the term with both lights (float32 rounding).
+    # With the sky's share left on under "sun" (the nearest wrong code) the sum is 1.98x both.
+    np.testing.assert_allclose(sun + sky, both, rtol=1e-4, atol=1e-6)
+    assert np.abs(term("single", "sky")).max() == 0.0
+
+
+def test_truth_restarts_when_a_parameter_changes():
+    r = renderer()
+    truth = r.pass_named("truth")
+    values = fast_values(render_mode="path-traced")
+    for k in range(3):
+        r.render(values, (16, 9), frame=k)
+    assert truth.samples == 3
+    np.testing.assert_array_equal(r.read_float("resolved")[..., 3] >= 0, True)
+    r.render(fast_values(render_mode="path-traced", coverage=0.3), (16, 9), frame=3)
+    assert truth.samples == 1  # kept at 4 by a tracer that ignored the change
+    r.render(fast_values(render_mode="path-traced", coverage=0.3, exposure=2.0), (16, 9), frame=4)
+    assert truth.samples == 2  # exposure is the present pass's alone
+
+
+def test_render_truth_writes_linear_radiance_npy(tmp_path):
+    out = tmp_path / "t.npy"
+    assert cli.main(["render", "--truth", "--spp", "2", "--size", "16x9", "--set", "base_noise_size=32",
+                     "detail_noise_size=16", "weather_size=64", "--out", str(out)]) == 0
+    a = np.load(out)
+    assert a.shape == (9, 16, 3) and a.dtype == np.float32
+    assert np.isfinite(a).all() and a.max() > 1.0  # linear: the sun's disc and sky exceed 1 untouched
+    assert cli.main(["render", "--spp", "0", "--out", str(out)]) == 2
