@@ -80,8 +80,12 @@ def term_images(renderer, values: Mapping[str, Any], size, spp: int) -> dict[str
     def rt(**changes):
         return _resolved(renderer, {**values, "render_mode": "real-time", **changes}, size, spp)
 
+    cut = []
+
     def truth(**changes):
-        return _resolved(renderer, {**values, "render_mode": "path-traced", **changes}, size, spp)[..., :3]
+        image = _resolved(renderer, {**values, "render_mode": "path-traced", **changes}, size, spp)[..., :3]
+        cut.append(renderer.pass_named("truth").cut_fraction())
+        return image
 
     single = rt(view="single", light_sources="sun")
     sun = single[..., :3] + rt(view="multiple", light_sources="sun")[..., :3] \
@@ -91,7 +95,7 @@ def term_images(renderer, values: Mapping[str, Any], size, spp: int) -> dict[str
     t_sun = truth(truth_max_scattering=0, light_sources="sun")
     t_sky = truth(truth_max_scattering=0, light_sources="sky")
     return {"single": (single[..., :3], t_single), "sun": (sun, t_sun), "ambient": (sky, t_sky),
-            "final": (sun + sky, t_sun + t_sky), "alpha": single[..., 3]}
+            "final": (sun + sky, t_sun + t_sky), "alpha": single[..., 3], "cut": max(cut)}
 
 
 def compare(renderer, values: Mapping[str, Any], size, spp: int) -> tuple[list[Row], dict]:
@@ -150,7 +154,8 @@ def run_compare(args) -> int:
         rows, images = compare(renderer, values, size, spp)
         renderer.release()
     print(format_table(name, rows))
-    print(f"({size[0]}x{size[1]}, {spp} spp, {time.perf_counter() - start:.0f} s)")
+    print(f"({size[0]}x{size[1]}, {spp} spp, {images['cut']:.2%} of the truth's paths cut short, "
+          f"{time.perf_counter() - start:.0f} s)")
     save_pictures(images, out_dir, name)
     if args.json:
         payload = [{"preset": name, **asdict(r)} for r in rows]

@@ -184,6 +184,13 @@ class TruthPass(Pass):
             self._fixture_texture, self._fixture_key = tex, key
         return self._fixture_texture
 
+    def cut_fraction(self) -> float:
+        """The share of the paths in the sums that were cut short by ``truth_max_iterations``."""
+        if not self._buffers or self.samples == 0:
+            return 0.0
+        extra = np.frombuffer(self._buffers[1 - self._write].extra.read(), np.float32).reshape(-1, 4)
+        return float(extra[:, 1].sum() / (extra.shape[0] * self.samples))
+
     def publish(self, frame, fbo: moderngl.Framebuffer) -> None:
         frame.textures["truth"], frame.textures["truth.extra"] = fbo.color_attachments
 
