@@ -70,7 +70,7 @@ def test_an_unwritable_output_is_one_line(capsys, tmp_path):
     blocker.write_text("not a folder")
     line = refused(capsys, "render", "--size", "8x8", "--set", *FAST_SET, "--out", str(blocker / "x.png"))
     assert line.startswith(f"playground: --out {blocker / 'x.png'}: cannot write there")
-    assert refused(capsys, "render", "--out", str(tmp_path / "x.jpg")) == f"playground: --out {tmp_path / 'x.jpg'}: the output must be a .png file"
+    assert refused(capsys, "render", "--out", str(tmp_path / "x.jpg")) == f"playground: --out {tmp_path / 'x.jpg'}: the output must be a .png or .npy file"
 
 
 def write_preset(tmp_path, text, name="mine.toml"):

@@ -169,6 +169,8 @@ def _changed_value(p: schema.Param):
 #: what a parameter needs in view to show: the sun's disc needs the sun in front of the camera
 _SCENE = {"sun_angular_radius": {"sun_azimuth": 0.0, "sun_elevation": 13.86, "fov": 10.0, "coverage": 0.0}}  # the sun mid-frame
 _SCENE["anvil_bias"] = {"cumulus_gradient": (0.0, 0.05, 0.95, 1.0)}  # clouds that reach the top, where anvils spread
+# The step limit shows only where it cuts paths: from the least limit, which cuts the long ones in cloud.
+_SCENE["truth_max_iterations"] = {"truth_max_iterations": 256}
 
 
 def _requirements(p: schema.Param) -> dict:
