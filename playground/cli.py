@@ -7,6 +7,7 @@
 ``playground tour``          the guided tour of the technique in the window; ``--render DIR`` writes its pictures
 ``playground bench``         the optimisation ladder, timed
 ``playground figures``       the talk's figures as PNG (the optional extra ``figures``)
+``playground compare``       the real-time image against the path-traced truth, term by term
 ``playground presets``       the presets, one line each
 ``playground params``        every parameter of the schema
 ``playground shader --expand FILE``  a shader with its includes expanded
@@ -27,7 +28,9 @@ from pathlib import Path
 from . import GLSL_ROOT, presets, schema
 from .errors import PlaygroundError
 from .files import remove_stale_temporaries
-from .options import DEFAULT_SIZE, TIME_RANGE, TIMEOUT_RANGE, parse_seconds as _seconds, parse_size as _size, values_from_args
+from .options import (DEFAULT_SIZE, SPP_RANGE, TIME_RANGE, TIMEOUT_RANGE, parse_count, parse_seconds as _seconds,
+                      parse_size as _size, values_from_args)
+from .still import render_radiance, render_still, save_npy
 
 def _add_scene_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--preset", metavar="NAME|FILE", help=f"a preset name from presets/ or a .toml file (default: {presets.DEFAULT_PRESET})")
@@ -54,7 +57,8 @@ def build_parser() -> argparse.ArgumentParser:
                         help="stop with exit code 2 if the render takes longer than this, 0.1 to 1e6 seconds "
                              "(default: no limit)")
     render.add_argument("--view", help=f"the final image or one term alone: {', '.join(schema.VIEWS)}")
-    render.add_argument("--out", help="output PNG (default out/render.png; folders are created); with --frames, "
+    render.add_argument("--out", help="output PNG, or .npy for the linear radiance as HxWx3 float32 (default "
+                                      "out/render.png; folders are created); with --frames, "
                                       "numbered PNGs (DIR/frame_%%04d.png, the default out/frames/frame_%%04d.png), "
                                       "- for PNGs on standard output, or a video (.mp4, .webm, .gif)")
     render.add_argument("--frames", metavar="START:STOP[:STEP]",
@@ -64,6 +68,8 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--animate", action="append", metavar="NAME=FROM:TO",
                         help="move a number or vector parameter linearly over the frames (repeatable; "
                              "a vector's ends as x,y,z)")
+    render.add_argument("--truth", action="store_true", help="the path-traced truth (render_mode=path-traced)")
+    render.add_argument("--spp", default="64", help="path-traced samples per pixel, 1 to 100000 (default 64)")
 
     tour = sub.add_parser("tour", help="the guided tour of the technique: one chapter per term, Page Down for the next")
     tour.add_argument("path", nargs="?", metavar="FOLDER", help="a folder of chapter .toml files (default: tours/technique)")
@@ -88,6 +94,14 @@ def build_parser() -> argparse.ArgumentParser:
                               "without it, the ladder is skipped)")
     figures.add_argument("--quick", action="store_true", help="small noise and one droplet size: seconds, not a minute")
 
+    compare = sub.add_parser("compare", help="the real-time image against the path-traced truth, term by term")
+    _add_scene_options(compare)
+    compare.add_argument("--size", default="160x90", help="render size WxH (default 160x90)")
+    compare.add_argument("--spp", default="16", help="the truth's samples per pixel, 1 to 100000 (default 16)")
+    compare.add_argument("--json", metavar="FILE", help="write the rows (term, rmse, bias, worst_block) as JSON")
+    compare.add_argument("--out-dir", default="out/compare", help="folder for the side-by-side and difference PNGs "
+                                                                  "(default out/compare)")
+
     sub.add_parser("presets", help="list the presets")
     params = sub.add_parser("params", help="list every parameter")
     params.add_argument("--markdown", action="store_true", help="as a Markdown table")
@@ -110,18 +124,25 @@ def cmd_render(args) -> int:
     if refusal:
         raise PlaygroundError(refusal)
     values = values_from_args(args)
+    if args.truth:
+        values = schema.override(values, {"render_mode": "path-traced"}, "--truth")
     size, time = _size(args.size), _seconds("--time", args.time, TIME_RANGE)
+    spp = parse_count("--spp", args.spp, SPP_RANGE)
     out = Path(args.out or "out/render.png")
-    if out.suffix.lower() != ".png":
-        raise PlaygroundError(f"--out {out}: the output must be a .png file")
+    if out.suffix.lower() not in (".png", ".npy"):
+        raise PlaygroundError(f"--out {out}: the output must be a .png or .npy file")
     layer = presets.paint_layer(args.preset, values["weather_size"])
     with headless_context(args.backend) as ctx:
         renderer = Renderer(ctx)
         renderer.set_paint(layer)
-        renderer.render_converged(values, size, time=time)  # the whole temporal window of a still view
-        path = save_png(renderer.read(), out)
+        if out.suffix.lower() == ".npy":
+            path = save_npy(render_radiance(renderer, values, size, time=time, spp=spp), out)
+        else:
+            render_still(renderer, values, size, time=time, spp=spp)  # a still view's whole temporal window
+            path = save_png(renderer.read(), out)
         renderer.release()
-    print(f"wrote {path} ({size[0]}x{size[1]}, view {values['view']})")
+    print(f"wrote {path} ({size[0]}x{size[1]}, view {values['view']}, {values['render_mode']}"
+          + (f", {spp} spp)" if values["render_mode"] == "path-traced" else ")"))
     return 0
 
 
@@ -179,6 +200,12 @@ def cmd_tour(args) -> int:
     from .window import run_window
 
     return run_window(size=_size(args.size or "1280x720"), tour=chapters)
+
+
+def cmd_compare(args) -> int:
+    from .compare import run_compare
+
+    return run_compare(args)
 
 
 def cmd_bench(args) -> int:

@@ -132,6 +132,7 @@ def render_sequence(args: argparse.Namespace) -> int:
 
     from .gl import headless_context
     from .pipeline import Renderer
+    from .still import render_still
 
     numbers = parse_frames(args.frames)
     fps = parse_fps(args.fps)
@@ -148,7 +149,7 @@ def render_sequence(args: argparse.Namespace) -> int:
             try:
                 with tqdm(total=len(numbers), desc="render", unit="frame", file=sys.stderr, leave=False) as bar:
                     for number, time, frame in zip(numbers, times, values):
-                        renderer.render_converged(frame, size, time=time)  # converged: see the module's doc
+                        render_still(renderer, frame, size, time=time)  # converged: see the module's doc
                         sink.add(renderer.read(), number)
                         bar.update(1)
             finally:
