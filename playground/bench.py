@@ -70,6 +70,7 @@ REFERENCE = {
     "taa_frames": 1,
     "blue_noise": False,
     "step_growth": 0.0,
+    "lod": False,
     "render_scale": "full",
 }
 
@@ -92,6 +93,7 @@ RUNGS: tuple[Rung, ...] = (
          ("skip_empty", "skip_density", "empty_step_factor", "light_detail_steps")),
     Rung("temporal-aa", "N-frame window with blue-noise jitter, long steps", ("taa_frames", "blue_noise", "step_size")),
     Rung("variable-step", "steps grow with distance", ("step_growth",)),
+    Rung("level-of-detail", "noise levels, detail and light steps by the pixel's footprint", ("lod",)),
     Rung("half-resolution", "clouds pass at half of each side", sets={"render_scale": "half"}),
     Rung("quarter-resolution", "clouds pass at a quarter of each side", sets={"render_scale": "quarter"}),
 )

@@ -113,7 +113,8 @@ def _atmosphere(values: Mapping[str, Any]) -> bool:
 def default_passes() -> list[Pass]:
     """The frame, in order: the atmosphere's look-up tables (cached), the cloud shadow map, the
     aerial-perspective volume, clouds, resolve, present."""
-    noise = {"u_baseNoise": "noise.base", "u_detailNoise": "noise.detail", "u_weatherMap": "noise.weather"}
+    noise = {"u_baseNoise": "noise.base", "u_detailNoise": "noise.detail", "u_weatherMap": "noise.weather",
+             "u_curlNoise": "noise.curl"}
     transmittance = {"u_transmittanceLut": "transmittance_lut"}
     scattering = {**transmittance, "u_multiScatteringLut": "multiscattering_lut"}
     shadow = {"u_cloudShadowMap": "cloud_shadow"}

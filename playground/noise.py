@@ -1,4 +1,4 @@
-"""The generated textures: tiling 3D base and detail noise volumes and the 2D weather map.
+"""The generated textures: tiling 3D base and detail noise volumes, the 2D weather map and the curl field.
 
 They are baked on the GPU by fragment passes (``glsl/noise/bake_*.frag``), read
 back once, and cached on disk keyed by the bake parameters and the bake
@@ -22,6 +22,9 @@ from .shaders import compile_program, expand
 
 _VERT = GLSL_ROOT / "common/fullscreen.vert"
 _MAX_ROWS = 8192  # rows of one bake pass: a slab of slices, well within any GL's texture limit
+#: The curl field (noise/bake_curl.frag): texels per side, stream-function periods per tile, octaves.
+#: Small: it swirls the detail at scales larger than the detail's cells.
+CURL = dict(size=64, frequency=4, octaves=2)
 
 
 def _run_pass(ctx: moderngl.Context, frag: str, size: tuple[int, int], uniforms: Mapping[str, object]) -> np.ndarray:
@@ -61,7 +64,7 @@ def _source_hash(*frags: str) -> str:
 
 
 def bake_arrays(ctx: moderngl.Context, values: Mapping[str, object]) -> dict[str, np.ndarray]:
-    """The three textures' texels as uint8 arrays, from the cache when possible."""
+    """The four textures' texels as uint8 arrays, from the cache when possible."""
     seed = int(values["noise_seed"])
     base = dict(size=values["base_noise_size"], frequency=values["base_frequency"],
                 octaves=values["base_octaves"], seed=seed)
@@ -79,7 +82,22 @@ def bake_arrays(ctx: moderngl.Context, values: Mapping[str, object]) -> dict[str
                                     u_size=weather["size"], u_frequency=weather["frequency"],
                                     u_octaves=weather["octaves"], u_clustering=float(weather["clustering"]),
                                     u_seed=seed)))),
+        "curl": cached_array("curl-field", {**CURL, "seed": seed, "src": _source_hash("noise/bake_curl.frag")},
+                             lambda: _stretched(_run_pass(ctx, "noise/bake_curl.frag", (CURL["size"],) * 2, dict(
+                                 u_size=CURL["size"], u_frequency=CURL["frequency"], u_octaves=CURL["octaves"],
+                                 u_seed=seed)))),
     }
+
+
+def _stretched(curl: np.ndarray) -> np.ndarray:
+    """The curl field's two channels scaled about their zero (128 of 255) so that the largest
+    component fills the range: the bake's bound of |v| is loose, and curl_strength then means
+    the same swirl whatever the stream function's amplitude."""
+    out = curl.copy()
+    v = curl[..., :2].astype(np.float64) - 127.5
+    peak = max(float(np.abs(v).max()), 1.0)
+    out[..., :2] = np.clip(np.round(127.5 + v * (127.5 / peak)), 0, 255).astype(np.uint8)
+    return out
 
 
 def _equalized(weather: np.ndarray) -> np.ndarray:
@@ -111,6 +129,12 @@ def detail_minimum(detail: np.ndarray) -> float:
     return max(0.0, float(detail_fbm(detail).min()) - 1e-4)
 
 
+def detail_maximum(detail: np.ndarray) -> float:
+    """The greatest value the detail noise's FBM takes (bounds the inverted detail at the base),
+    rounded up a little as detail_minimum rounds down."""
+    return min(1.0, float(detail_fbm(detail).max()) + 1e-4)
+
+
 def detail_mean(detail: np.ndarray) -> float:
     """The mean of the detail noise's FBM over its volume (the erosion of a cheap light sample)."""
     return float(detail_fbm(detail).mean())
@@ -118,12 +142,19 @@ def detail_mean(detail: np.ndarray) -> float:
 
 @dataclass
 class NoiseTextures:
-    """The GPU textures the cloud shader samples, all tiling (REPEAT) and trilinear."""
+    """The GPU textures the cloud shader samples, all tiling (REPEAT) and linear.
+
+    The two volumes carry mipmaps, the pre-filtered levels that the level of detail
+    reads (render/lod.glsl); the shader always names the level (textureLod), and the
+    minification filter takes the nearest level, so a fetch filters one level, never two.
+    """
 
     base: moderngl.Texture3D
     detail: moderngl.Texture3D
     weather: moderngl.Texture
+    curl: moderngl.Texture
     detail_minimum: float  # the detail FBM's least value (see detail_minimum)
+    detail_maximum: float  # its greatest (see detail_maximum)
     detail_mean: float     # its mean (see detail_mean)
 
     @classmethod
@@ -132,25 +163,30 @@ class NoiseTextures:
 
         def volume(a: np.ndarray) -> moderngl.Texture3D:
             tex = ctx.texture3d(a.shape[2::-1], 4, a.tobytes())
-            tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            tex.build_mipmaps()
+            tex.filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
             tex.repeat_x = tex.repeat_y = tex.repeat_z = True
             return tex
 
-        weather = ctx.texture(arrays["weather"].shape[1::-1], 4, arrays["weather"].tobytes())
-        weather.filter = (moderngl.LINEAR, moderngl.LINEAR)
-        weather.repeat_x = weather.repeat_y = True
-        return cls(volume(arrays["base"]), volume(arrays["detail"]), weather,
-                   detail_minimum(arrays["detail"]), detail_mean(arrays["detail"]))
+        def plane(a: np.ndarray) -> moderngl.Texture:
+            tex = ctx.texture(a.shape[1::-1], 4, a.tobytes())
+            tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            tex.repeat_x = tex.repeat_y = True
+            return tex
+
+        detail = arrays["detail"]
+        return cls(volume(arrays["base"]), volume(detail), plane(arrays["weather"]), plane(arrays["curl"]),
+                   detail_minimum(detail), detail_maximum(detail), detail_mean(detail))
 
     def use(self, first_unit: int) -> dict[str, int]:
         """Bind to consecutive texture units; return sampler uniform name -> unit."""
         names = {}
         for i, (name, tex) in enumerate((("u_baseNoise", self.base), ("u_detailNoise", self.detail),
-                                         ("u_weatherMap", self.weather))):
+                                         ("u_weatherMap", self.weather), ("u_curlNoise", self.curl))):
             tex.use(first_unit + i)
             names[name] = first_unit + i
         return names
 
     def release(self) -> None:
-        for tex in (self.base, self.detail, self.weather):
+        for tex in (self.base, self.detail, self.weather, self.curl):
             tex.release()

@@ -196,7 +196,7 @@ class Pass:
     fragment : its fragment shader, relative to the glsl root.
     inputs : sampler uniform -> name of a published texture (another pass, or
         a resource the renderer publishes: ``noise.base``, ``noise.detail``,
-        ``noise.weather``, ``blue_noise``).
+        ``noise.weather``, ``noise.curl``, ``blue_noise``).
     size : :attr:`Size.OUTPUT`, :attr:`Size.RENDER`, a fixed (width, height), or
         a function of the values giving one.
     components, dtype : the target's texture format.

@@ -81,6 +81,8 @@ uniform int u_taaIndex;      // k = frame mod N, this frame's place in the windo
 uniform vec2 u_pixelJitter;  // the k-th N-rooks offset inside the pixel [render px]
 uniform float u_detailMinimum; // least value of the detail noise's FBM (bounds its erosion)
 uniform float u_detailMean;    // its mean (erodes the light march's cheap samples)
+uniform float u_detailMaximum; // its greatest value (bounds the inverted detail's erosion)
+uniform int u_detailFrequency; // Worley cells per tile of its first octave (detail_frequency)
 """
 
 
@@ -193,7 +195,8 @@ class Renderer:
 
     def _resources(self) -> tuple[dict[str, Any], dict[str, int]]:
         textures = {"noise.base": self._noise.base, "noise.detail": self._noise.detail,
-                    "noise.weather": self._noise.weather, "blue_noise": self._blue_noise}
+                    "noise.weather": self._noise.weather, "noise.curl": self._noise.curl,
+                    "blue_noise": self._blue_noise}
         return textures, {name: self._noise_version for name in textures}
 
     def _empty_texture(self) -> moderngl.Texture:
@@ -389,7 +392,8 @@ class Renderer:
         rsize = render_size(values, size)
         builtins = {"u_time": float(time), "u_frame": int(frame), "u_resolution": (float(width), float(height)),
                     "u_renderScale": float(scale), "u_taaFrames": n, "u_taaIndex": k, "u_pixelJitter": offset,
-                    "u_detailMinimum": self._noise.detail_minimum, "u_detailMean": self._noise.detail_mean}
+                    "u_detailMinimum": self._noise.detail_minimum, "u_detailMean": self._noise.detail_mean,
+                    "u_detailMaximum": self._noise.detail_maximum, "u_detailFrequency": int(values["detail_frequency"])}
         if output is None:
             output = self.target("output", size, 4, "f1")
         textures, versions = self._resources()

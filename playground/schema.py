@@ -184,6 +184,8 @@ PARAMS: tuple[Param, ...] = (
     _p("erosion", "float", 0.5, "model", "How strongly the detail noise erodes the edges of the base shape.", 0.0, 1.0),
     _p("density_multiplier", "float", 1.0, "model", "Global multiplier of the eroded density.", 0.0, 8.0),
     _p("coverage_shape", "float", 0.0, "model", "Shape by height: the coverage a cloud needs rises by this times the squared height fraction, so cumulus close into domes (0: the talk's extruded blobs).", 0.0, 1.0),
+    _p("detail_billow_height", "float", 0.0, "model", "Wisps and billows: the detail noise blends from its inverse (wispy) at the base of the layer to itself (billowy) at this height fraction and above (0: one detail everywhere).", 0.0, 1.0),
+    _p("curl_strength", "float", 0.0, "model", "Curl-noise turbulence: the detail noise's coordinates are swirled by a tiling curl field, by this many detail tiles at the base, fading to none at the top (0: no swirl).", 0.0, 1.0),
     _p("anvil_bias", "float", 0.0, "model", "Anvils: the coverage of tall clouds spreads above 60 % of the layer (0: no anvils).", 0.0, 1.0),
     _p("wind_speed", "float", 15.0, "model", "Wind speed: the noise and maps drift by wind_speed * time (no change at time 0).", 0.0, 200.0, unit="m/s"),
     _p("wind_direction", "float", 30.0, "model", "Direction the wind blows toward, clockwise from -z (no change at time 0 or wind_speed 0).", 0.0, 360.0, unit="deg"),
@@ -289,6 +291,10 @@ PARAMS: tuple[Param, ...] = (
     _p("max_distance", "float", 80000.0, "march", "Farthest distance from the camera the march reaches.", 1000.0, 500000.0, unit="m", log=True),
     _p("light_steps", "int", 6, "march", "Steps of the march toward the sun at each sample.", 1, 32),
     _p("light_march_length", "float", 1800.0, "march", "Length of the march toward the sun.", 50.0, 20000.0, unit="m", log=True),
+    _p("lod", "bool", True, "march",
+       "Level of detail by distance: the noise is read from pre-filtered (mipmap) levels chosen from the sample's "
+       "footprint (the pixel's width and the step's length), the detail fades to its mean where its cells are smaller "
+       "than the footprint, and far samples take fewer light steps (off: full detail everywhere).", kind="define"),
     _p("hillaire", "bool", True, "march", "Hillaire's energy-conserving step integration (off: the naive sum).", kind="define"),
     # The optimisation ladder (docs/technique.md section 4) and the unified temporal anti-aliasing (section 3.2).
     _p("early_exit_transmittance", "float", 0.05, "march",
@@ -397,7 +403,9 @@ def defines(values: Mapping[str, Any]) -> dict[str, int]:
 
     ``SHAPED_COVERAGE`` is 1 when a shape-by-height term is on (``coverage_shape`` or
     ``anvil_bias`` above 0): compiled out at their neutral values, since a software
-    rasteriser paid 15 % of the frame for the terms behind a uniform test.
+    rasteriser paid 15 % of the frame for the terms behind a uniform test. So are the
+    detail's terms: ``DETAIL_BILLOWS`` (``detail_billow_height`` above 0) and
+    ``CURL_DETAIL`` (``curl_strength`` above 0).
     """
     out = {}
     for p in PARAMS:
@@ -405,6 +413,8 @@ def defines(values: Mapping[str, Any]) -> dict[str, int]:
             v = values[p.name]
             out[p.glsl_name] = p.choices.index(v) if p.type == "choice" else int(v)
     out["SHAPED_COVERAGE"] = int(values["coverage_shape"] > 0.0 or values["anvil_bias"] > 0.0)
+    out["DETAIL_BILLOWS"] = int(values["detail_billow_height"] > 0.0)
+    out["CURL_DETAIL"] = int(values["curl_strength"] > 0.0)
     return out
 
 

@@ -162,10 +162,11 @@ def test_the_variable_step_grows_with_distance(model):
 # -- Early exit and skipping change the image by less than a stated bound -----------------------
 
 #: Short fixed steps and no temporal window, so that only the rung under test differs; the talk's
-#: lighting (no atmosphere, no cloud shadows), so that the bounds measure the clouds alone.
+#: lighting (no atmosphere, no cloud shadows), so that the bounds measure the clouds alone; full detail
+#: at every distance (lod off), as the reference reads it.
 PLAIN = dict(step_size=60.0, max_steps=2000, max_distance=30000.0, taa_frames=1, blue_noise=False,
              step_growth=0.0, early_exit_transmittance=0.0, skip_empty=False, skip_density=0.0,
-             light_detail_steps=32, atmosphere=False, cloud_shadows=False)
+             light_detail_steps=32, atmosphere=False, cloud_shadows=False, lod=False)
 
 
 def change(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:

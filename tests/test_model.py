@@ -169,6 +169,9 @@ def _changed_value(p: schema.Param):
 #: what a parameter needs in view to show: the sun's disc needs the sun in front of the camera
 _SCENE = {"sun_angular_radius": {"sun_azimuth": 0.0, "sun_elevation": 13.86, "fov": 10.0, "coverage": 0.0}}  # the sun mid-frame
 _SCENE["anvil_bias"] = {"cumulus_gradient": (0.0, 0.05, 0.95, 1.0)}  # clouds that reach the top, where anvils spread
+# Full detail at every distance: at 48x27 a pixel spans the detail's cells from 5 km on, where the
+# level of detail reads the detail's mean in every light sample.
+_SCENE["light_detail_steps"] = {"lod": False}
 
 
 def _requirements(p: schema.Param) -> dict:

@@ -48,7 +48,7 @@ def test_value_ranges_and_the_equalised_coverage(small):
 def test_bakes_are_cached_by_their_parameters(small, monkeypatch, tmp_path):
     first = noise.bake_arrays(context(), small)
     files = sorted(p.name for p in tmp_path.iterdir())
-    assert len(files) == 3
+    assert len(files) == 4  # base, detail, weather, curl
 
     def refuse(*args, **kwargs):
         raise AssertionError("baked again although cached")

@@ -16,18 +16,24 @@
 // earlyOuts: cloudDensity, which skips the noise where the profile is 0, and the cheap samples;
 // without, referenceDensity, which reads every map and noise at every sample (the optimisation
 // ladder's reference).
-float marchOpticalDepth(vec3 p, vec3 sunDir, bool earlyOuts) {
-    float ds = u_lightMarchLength / float(u_lightSteps);
+// `steps` samples over the march's length, read at the level of detail `lod` (the
+// reference reads full detail).
+float marchOpticalDepth(vec3 p, vec3 sunDir, bool earlyOuts, int steps, NoiseLod lod) {
+    float ds = u_lightMarchLength / float(steps);
     float sigmaT = u_sigmaS + u_sigmaA;
-    int detailed = earlyOuts ? min(u_lightDetailSteps, u_lightSteps) : u_lightSteps;
+    int detailed = earlyOuts ? min(u_lightDetailSteps, steps) : steps;
     float tau = 0.0;
     for (int j = 0; j < detailed; ++j) {
         vec3 q = p + sunDir * ((float(j) + 0.5) * ds);
-        tau += (earlyOuts ? cloudDensity(q) : referenceDensity(q)) * sigmaT * ds;
+        tau += (earlyOuts ? cloudDensity(q, lod) : referenceDensity(q)) * sigmaT * ds;
     }
-    for (int j = detailed; j < u_lightSteps; ++j)
-        tau += cheapCloudDensity(p + sunDir * ((float(j) + 0.5) * ds)) * sigmaT * ds;
+    for (int j = detailed; j < steps; ++j)
+        tau += cheapCloudDensity(p + sunDir * ((float(j) + 0.5) * ds), lod) * sigmaT * ds;
     return tau;
+}
+
+float marchOpticalDepth(vec3 p, vec3 sunDir, bool earlyOuts) {
+    return marchOpticalDepth(p, sunDir, earlyOuts, u_lightSteps, FULL_DETAIL);
 }
 
 float marchOpticalDepth(vec3 p, vec3 sunDir) {

@@ -5,7 +5,8 @@
 //   N       = Perlin-Worley base shape, dilated by its Worley FBM octaves (Nubis)
 //   density = saturate(N - (1 - dp))                      (the talk's erosion)
 //   density = saturate(remap(density, e * detail, 1, 0, 1)) * multiplier
-//             (high-frequency Worley FBM erodes the edges, strength e)
+//             (high-frequency Worley FBM erodes the edges, strength e; wisps, billows,
+//             curl and level of detail in model/detail.glsl)
 //
 // Reference: A. Schneider, "The Real-time Volumetric Cloudscapes of Horizon Zero
 // Dawn", SIGGRAPH 2015; "Nubis", SIGGRAPH 2017.
@@ -17,9 +18,9 @@
 #include "height_gradient.glsl"
 #include "layer.glsl"
 #include "shape.glsl"
+#include "detail.glsl"
 
 uniform sampler3D u_baseNoise;
-uniform sampler3D u_detailNoise;
 
 // The dimensional profile at height fraction h from the weather map's texel (one fetch for both maps).
 float profileFromWeather(vec4 weather, float h) {
@@ -33,24 +34,31 @@ float dimensionalProfile(vec3 p) {
     return profileFromWeather(weatherAt(p.xz), h);
 }
 
-float baseShape(vec3 p) {
-    vec4 n = textureLod(u_baseNoise, (p - windOffset()) / u_baseScale, 0.0);
+// The base shape at mip level `level` of the base volume (0: full resolution).
+float baseShape(vec3 p, float level) {
+    vec4 n = textureLod(u_baseNoise, (p - windOffset()) / u_baseScale, level);
     float worleyFbm = dot(n.gba, vec3(0.625, 0.25, 0.125));
     return saturate(remap(n.r, worleyFbm - 1.0, 1.0, 0.0, 1.0));
 }
 
-float detailErosion(vec3 p) {
-    // The detail drifts faster than the base, as small eddies do.
-    vec3 n = textureLod(u_detailNoise, (p - 1.5 * windOffset()) / u_detailScale, 0.0).rgb;
-    return dot(n, vec3(0.625, 0.25, 0.125));
+float baseShape(vec3 p) {
+    return baseShape(p, 0.0);
 }
 
-// Samples use mip level 0: the march's loop is non-uniform control flow, where implicit
-// derivatives (and so texture()'s automatic level) are undefined.
+float detailErosion(vec3 p) {
+    return detailNoise(p, FULL_DETAIL);
+}
+
+// Samples choose their mip level explicitly (textureLod): the march's loop is non-uniform
+// control flow, where implicit derivatives (and so texture()'s automatic level) are undefined.
 
 // The talk's erosion of the base shape by the profile: saturate(N - (1 - dp)).
+float erodedBase(vec3 p, float dp, NoiseLod lod) {
+    return saturate(baseShape(p, lod.base) - (1.0 - dp));
+}
+
 float erodedBase(vec3 p, float dp) {
-    return saturate(baseShape(p) - (1.0 - dp));
+    return erodedBase(p, dp, FULL_DETAIL);
 }
 
 // The final density from the eroded base and a detail value (the detail noise, or a
@@ -60,23 +68,31 @@ float erodeByDetail(float base, float detail) {
 }
 
 // Density at p given its dimensional profile dp (0 outside the layer or where dp is 0).
-float cloudDensity(vec3 p, float dp) {
+float cloudDensity(vec3 p, float dp, NoiseLod lod) {
     if (dp <= 0.0) return 0.0;
-    float density = erodedBase(p, dp);
+    float density = erodedBase(p, dp, lod);
     if (density <= 0.0) return 0.0;
-    return erodeByDetail(density, detailErosion(p));
+    return erodeByDetail(density, detailNoise(p, lod));
+}
+
+float cloudDensity(vec3 p, NoiseLod lod) {
+    return cloudDensity(p, dimensionalProfile(p), lod);
 }
 
 float cloudDensity(vec3 p) {
-    return cloudDensity(p, dimensionalProfile(p));
+    return cloudDensity(p, FULL_DETAIL);
 }
 
-// cloudDensity with the detail noise's mean (u_detailMean) in place of the detail noise:
-// one texture fetch fewer, for samples whose small-scale shape matters little.
-float cheapCloudDensity(vec3 p) {
+// cloudDensity with the detail noise's mean at p's height (detailMeanAt) in place of the
+// detail noise: one texture fetch fewer, for samples whose small-scale shape matters little.
+float cheapCloudDensity(vec3 p, NoiseLod lod) {
     float dp = dimensionalProfile(p);
     if (dp <= 0.0) return 0.0;
-    return erodeByDetail(erodedBase(p, dp), u_detailMean);
+    return erodeByDetail(erodedBase(p, dp, lod), detailMeanAt(layerFraction(p)));
+}
+
+float cheapCloudDensity(vec3 p) {
+    return cheapCloudDensity(p, FULL_DETAIL);
 }
 
 // cloudDensity(p) with no early-out: every map and noise is read at every sample

@@ -11,7 +11,8 @@
 // samples (SKIP_EMPTY: the cheap density first, an upper bound of the full one; the
 // detail noise and the lighting only where it exceeds u_skipDensity; long steps of
 // u_emptyStepFactor primary steps through empty space and a step back on entering
-// cloud); a variable step size (u_stepGrowth); the light march's step count
+// cloud); a variable step size (u_stepGrowth), capped inside cloud by the optical
+// depth of a step (render/march.glsl's primaryStep); the light march's step count
 // (u_lightSteps). With SKIP_EMPTY off the march is the ladder's reference: every
 // noise, the light march and the lighting at every step.
 //
@@ -32,6 +33,7 @@
 #include "jitter.glsl"
 #include "../model/density.glsl"
 #include "march.glsl"
+#include "lod.glsl"
 #include "../lighting/sunlight.glsl"
 #include "../lighting/light_march.glsl"
 #include "../lighting/cloud_phase.glsl"
@@ -54,22 +56,22 @@ vec2 mapPosition(vec2 uv) {
 
 // The cheap part of a sample: x = the profile view's density, or the base shape
 // (render/march.glsl); y = an upper bound of the full density from it alone.
-vec2 cheapDensity(vec3 p) {
+vec2 cheapDensity(vec3 p, NoiseLod lod) {
     float dp = dimensionalProfile(p);
 #if VIEW == VIEW_PROFILE
     return vec2(dp * u_densityMultiplier);
 #else
-    float base = baseDensity(p, dp);
-    return vec2(base, densityBound(base));
+    float base = baseDensity(p, dp, lod);
+    return vec2(base, densityBound(base, layerFraction(p)));
 #endif
 }
 
 // The full density from the cheap part (where its bound is above 0).
-float fullDensity(vec3 p, vec2 cheap) {
+float fullDensity(vec3 p, vec2 cheap, NoiseLod lod) {
 #if VIEW == VIEW_PROFILE
     return cheap.x;
 #else
-    return detailedDensity(p, cheap.x);
+    return detailedDensity(p, cheap.x, lod);
 #endif
 }
 
@@ -134,29 +136,34 @@ void main() {
         // Long steps through empty space, on the cheap density, until a sample finds
         // cloud; then the step back: the primary steps start one step before that sample.
         bool found = false;
+        float bound = 0.0;  // the last sample's density bound, which caps the next primary step
         while (steps < budget && t < segment.y && !found) {
             float dtLong = min(stepLength(t) * u_emptyStepFactor, segment.y - t);
             steps += dtLong / u_stepSize;
             float ts = t + along * dtLong;
-            found = cheapDensity(ro + rd * ts).y > u_skipDensity;
-            t = found ? max(t, ts - (1.0 + along) * stepLength(ts)) : t + dtLong;
+            // Judged at the primary steps' level of detail, which the steps after finding cloud read.
+            bound = cheapDensity(ro + rd * ts, noiseLod(ts)).y;
+            found = bound > u_skipDensity;
+            t = found ? max(t, ts - (1.0 + along) * primaryStep(ts, bound)) : t + dtLong;
         }
         // Primary steps with the detail noise and the lighting, until a run of empty samples.
         int emptyRun = 0;
         while (steps < budget && t < segment.y && emptyRun < EMPTY_RUN_TO_LONG_STEPS && !done) {
-            float dt = min(stepLength(t), segment.y - t);
+            float dt = min(primaryStep(t, bound), segment.y - t);
             steps += dt / u_stepSize;
             float ts = t + along * dt;
             vec3 p = ro + rd * ts;
             t += dt;
-            vec2 cheap = cheapDensity(p);
+            NoiseLod lod = noiseLod(ts);
+            vec2 cheap = cheapDensity(p, lod);
             bool empty = cheap.y <= u_skipDensity;  // at most this dense: no detail, no lighting
+            bound = cheap.y;
             emptyRun = empty ? emptyRun + 1 : 0;
-            float rho = empty ? 0.0 : fullDensity(p, cheap);
+            float rho = empty ? 0.0 : fullDensity(p, cheap, lod);
   #if VIEW == VIEW_PROFILE || VIEW == VIEW_DENSITY
             float tauSun = 0.0;
   #else
-            float tauSun = rho > 0.0 ? marchOpticalDepth(p, sunDir) : 0.0;
+            float tauSun = rho > 0.0 ? marchOpticalDepth(p, sunDir, true, lightStepsAt(lod), lod) : 0.0;
   #endif
             vec3 source = inScatteredSource(p, rho, tauSun, cosTheta, sunlightAt(light, layerFraction(p)), abc);
             float before = state.a;

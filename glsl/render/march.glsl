@@ -2,9 +2,12 @@
 // cheap part and the detail, and the reference's density and light march.
 //
 //   variable step:   dt(t) = max(step_size, step_growth * t)
+//   in cloud:        dt    = min(dt(t), max(step_size, MAX_STEP_OPTICAL_DEPTH / (sigma_t rho_max)))
+//                    (rho_max: the last sample's cheap density bound)
 //   base:            base = saturate(N_base - (1 - dp))              (no detail noise)
 //   full density:    rho  = saturate(remap(base, e * detail, 1, 0, 1)) * multiplier
 //   cheap density:   rho_max = saturate(remap(base, e * detail_min, 1, 0, 1)) * multiplier
+//                    (detail_min: the least detail at the sample's height, detailMinimumAt)
 //
 // The split gives exactly model/density.glsl's cloudDensity (tests/test_ladder.py
 // pins that). remap(base, a, 1, 0, 1) falls as a rises, so with detail_min the
@@ -26,20 +29,48 @@ float stepLength(float t) {
     return max(u_stepSize, u_stepGrowth * t);
 }
 
-// The cheap density at p, given its dimensional profile dp: the base shape only.
-float baseDensity(vec3 p, float dp) {
-    if (dp <= 0.0) return 0.0;
-    return erodedBase(p, dp);
+// Most optical depth one primary step may span at the density of the sample before it.
+// A far step of the variable step size (1.2 km at 40 km) at cloud density spans an optical
+// depth of tens: its one jittered sample then makes the pixel opaque when it lands in cloud
+// and clear when it lands in a gap, and neighbouring pixels, sampling at other offsets,
+// sparkle (the grain of the horizon band; measured by scripts/horizon-sparkle). Capped,
+// a step into cloud is short enough that its sample stands for the step.
+const float MAX_STEP_OPTICAL_DEPTH = 0.5;
+
+// The primary step at distance t after a sample whose cheap density bound was `bound`:
+// stepLength(t), shortened to MAX_STEP_OPTICAL_DEPTH at that density but never below step_size.
+float primaryStep(float t, float bound) {
+    float sigmaT = u_sigmaS + u_sigmaA;
+    return min(stepLength(t), max(u_stepSize, MAX_STEP_OPTICAL_DEPTH / max(sigmaT * bound, 1e-9)));
 }
 
-// An upper bound of the full density, from the base alone: the least detail erodes least.
+// The cheap density at p, given its dimensional profile dp: the base shape only.
+float baseDensity(vec3 p, float dp, NoiseLod lod) {
+    if (dp <= 0.0) return 0.0;
+    return erodedBase(p, dp, lod);
+}
+
+float baseDensity(vec3 p, float dp) {
+    return baseDensity(p, dp, FULL_DETAIL);
+}
+
+// An upper bound of the full density at height fraction h, from the base alone: the least
+// detail erodes least.
+float densityBound(float base, float h) {
+    return erodeByDetail(base, detailMinimumAt(h));
+}
+
 float densityBound(float base) {
     return erodeByDetail(base, u_detailMinimum);
 }
 
 // The full density from the base (where base > 0): the detail noise erodes it.
+float detailedDensity(vec3 p, float base, NoiseLod lod) {
+    return erodeByDetail(base, detailNoise(p, lod));
+}
+
 float detailedDensity(vec3 p, float base) {
-    return erodeByDetail(base, detailErosion(p));
+    return detailedDensity(p, base, FULL_DETAIL);
 }
 
 // marchOpticalDepth (lighting/light_march.glsl) with the reference's density.
