@@ -144,7 +144,7 @@ void main() {
             // Judged at the primary steps' level of detail, which the steps after finding cloud read.
             bound = cheapDensity(ro + rd * ts, noiseLod(ts)).y;
             found = bound > u_skipDensity;
-            t = found ? max(t, ts - (1.0 + along) * primaryStep(ts, bound)) : t + dtLong;
+            t = found ? max(t, ts - (1.0 + along) * stepLength(ts)) : t + dtLong;
         }
         // Primary steps with the detail noise and the lighting, until a run of empty samples.
         int emptyRun = 0;
