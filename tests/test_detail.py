@@ -121,3 +121,43 @@ def test_the_cheap_bound_holds_with_billows_and_curl(noise):
     # Measured: the detail at least 0.00024 above its bound (4000 samples). Planted bug, the
     # bound the blended least value alone (billowed(u_detailMinimum, h)): the detail 0.45 below it.
     assert np.all(both[:, 0] >= both[:, 1] - 1e-6), float((both[:, 0] - both[:, 1]).min())
+
+
+# -- level of detail by distance ----------------------------------------------------------------
+
+def far_ray_densities(noise, lod):
+    """cloudDensity at 40000 points along far rays (20 to 60 km, 1 to 3.5 degrees up) of a
+    640x360 frame, at the level of detail the march gives each point's distance."""
+    values = fast_values(lod=lod)
+    rng = np.random.default_rng(5)
+    n = 40000
+    t, az, el = rng.uniform(20000, 60000, n), rng.uniform(-0.6, 0.6, n), rng.uniform(0.02, 0.06, n)
+    d = np.stack([np.sin(az) * np.cos(el), np.sin(el), -np.cos(az) * np.cos(el)], 1)
+    p = np.asarray(values["camera_position"]) + d * t[:, None]
+    return probe_detail(noise, values, "cloudDensity(vec3(x, y, z), noiseLod(t))", includes=("render/lod.glsl",),
+                        x=p[:, 0], y=p[:, 1], z=p[:, 2], t=t, extra_uniforms={"u_resolution": (640.0, 360.0)})
+
+
+def test_the_level_of_detail_keeps_the_mean_density_of_far_rays(noise):
+    on, off = far_ray_densities(noise, True), far_ray_densities(noise, False)
+    # Measured: 0.00495 against 0.00515 (-3.8 %). Planted bug, the detail faded to 1 instead of
+    # its mean (mix(d, 1, fade)): 0.00396 (-23 %).
+    assert abs(on.mean() / off.mean() - 1.0) < 0.1, (on.mean(), off.mean())
+    assert np.mean(off > 0) > 0.02  # the rays cross cloud (measured 4.7 % of the points)
+
+
+def transmittance_grain(lod):
+    """Variance of the transmittance's differences between horizontal neighbours, summed over
+    rows 10-19 of a 64x36 density view (the clouds 5 to 15 km away, where at this size a pixel
+    spans the detail's cells)."""
+    values = fast_values(lod=lod, view="density", camera_position=(-2500.0, 800.0, 0.0),
+                         camera_target=(-2500.0, 4500.0, -15000.0))
+    transmittance = 1.0 - render(values, size=(64, 36)).astype(np.float64)[..., 0] / 255.0
+    return sum(float(np.var(np.diff(transmittance[row]))) for row in range(10, 20))
+
+
+def test_the_level_of_detail_smooths_the_far_band():
+    on, off = transmittance_grain(True), transmittance_grain(False)
+    # Measured: 0.305 against 0.465 (0.66x). Planted bug, noiseLod giving full detail at every
+    # distance: 1.0x.
+    assert on < 0.8 * off, (on, off)
