@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any, Mapping
 
 import moderngl
 
-from .passes import Pass, Size
+from .passes import CLOUD_MODEL_INPUTS, Pass, Size
 from .weather import SimulationPass
 from .truth import path_traced, truth_passes
 
@@ -127,7 +127,7 @@ def default_passes() -> list[Pass]:
     """The frame, in order: the atmosphere's look-up tables (cached), the cloud shadow map, the
     aerial-perspective volume, clouds and resolve (real-time) or truth and its mean (path-traced),
     present."""
-    noise = {"u_baseNoise": "noise.base", "u_detailNoise": "noise.detail", "u_weatherMap": "weather_map"}
+    noise = CLOUD_MODEL_INPUTS
     transmittance = {"u_transmittanceLut": "transmittance_lut"}
     scattering = {**transmittance, "u_multiScatteringLut": "multiscattering_lut"}
     shadow = {"u_cloudShadowMap": "cloud_shadow"}

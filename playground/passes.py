@@ -41,6 +41,10 @@ _GL_TYPES = {
     0x8B56: ("b", 1), 0x8B57: ("b", 2), 0x8B58: ("b", 3), 0x8B59: ("b", 4),    # bool, bvec2..4
 }
 #: Sampler types (sampler1D..samplerCubeShadow, isampler*, usampler*, sampler2DArray...).
+#: The cloud model's textures, as every pass that evaluates the density binds them (sampler -> texture).
+CLOUD_MODEL_INPUTS = {"u_baseNoise": "noise.base", "u_detailNoise": "noise.detail", "u_curlNoise": "noise.curl",
+                      "u_weatherMap": "weather_map"}
+
 SAMPLERS = _SAMPLERS = set(range(0x8B5D, 0x8B65)) | set(range(0x8DC0, 0x8DD8)) | {0x9108, 0x9109, 0x910A, 0x910B, 0x910C, 0x910D}
 
 
@@ -196,7 +200,7 @@ class Pass:
     fragment : its fragment shader, relative to the glsl root.
     inputs : sampler uniform -> name of a published texture (another pass, or
         a resource the renderer publishes: ``noise.base``, ``noise.detail``,
-        ``noise.weather``, ``blue_noise``).
+        ``noise.weather``, ``noise.curl``, ``blue_noise``).
     size : :attr:`Size.OUTPUT`, :attr:`Size.RENDER`, a fixed (width, height), or
         a function of the values giving one.
     components, dtype : the target's texture format.

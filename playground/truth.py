@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any, Mapping
 import moderngl
 import numpy as np
 
-from .passes import Pass, Size
+from .passes import CLOUD_MODEL_INPUTS, Pass, Size
 
 if TYPE_CHECKING:  # pragma: no cover
     from .pipeline import Renderer
@@ -225,7 +225,7 @@ def path_traced(values: Mapping[str, Any]) -> bool:
 
 def truth_passes() -> list[Pass]:
     """The tracer and its mean, enabled in ``render_mode = path-traced``."""
-    noise = {"u_baseNoise": "noise.base", "u_detailNoise": "noise.detail", "u_weatherMap": "weather_map"}
+    noise = CLOUD_MODEL_INPUTS
     return [
         TruthPass("truth", "truth/path_trace.frag",
                   inputs={**noise, "u_transmittanceLut": "transmittance_lut", "u_skyAmbientLut": "sky_ambient_lut"},

@@ -171,6 +171,9 @@ _SCENE = {"sun_angular_radius": {"sun_azimuth": 0.0, "sun_elevation": 13.86, "fo
 _SCENE["anvil_bias"] = {"cumulus_gradient": (0.0, 0.05, 0.95, 1.0)}  # clouds that reach the top, where anvils spread
 # The step limit shows only where it cuts paths: from the least limit, which cuts the long ones in cloud.
 _SCENE["truth_max_iterations"] = {"truth_max_iterations": 256}
+# Full detail at every distance: at 48x27 a pixel spans the detail's cells from 5 km on, where the
+# level of detail reads the detail's mean in every light sample.
+_SCENE["light_detail_steps"] = {"lod": False}
 
 
 def _requirements(p: schema.Param) -> dict:
