@@ -162,7 +162,7 @@ class Renderer:
     _states: ProgramStates = field(init=False)
     _queries: dict[str, moderngl.Query] = field(default_factory=dict)
     _reported: set = field(default_factory=set)
-    _last: Frame | None = None  # the last frame, for trial draws of rebuilt programs
+    _last: Frame | None = None  # the frame being rendered, else the last one: for trial draws of rebuilt programs
     _trial: _Target | None = None
 
     def __post_init__(self) -> None:
@@ -395,16 +395,22 @@ class Renderer:
         textures, versions = self._resources()
         state = Frame(values, tuple(size), rsize, {**schema.uniforms(values), **builtins}, output, textures, versions)
         self._advance_window(values, state, k)
+        # From here on, a program first built in this frame is trial-drawn with this frame's textures:
+        # a changed size released the last frame's.
+        self._last = state
         self.jitter = (k, offset)
 
         self.ctx.disable(moderngl.BLEND | moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ran: list[moderngl.Program] = []
         self.timings = {}
-        for p in self.passes:
-            if p.is_enabled(values):
-                ran.append(self._run(p, state))
+        try:
+            for p in self.passes:
+                if p.is_enabled(values):
+                    ran.append(self._run(p, state))
+        except BaseException:
+            self._last = None  # a frame cut short lacks the textures of its later passes
+            raise
         self._report_ignored(values, ran)
-        self._last = state
         self._states.prune(self.programs.programs)
         self._collect_timings()
         return output

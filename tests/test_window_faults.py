@@ -109,3 +109,16 @@ def test_reloads_leave_no_gl_object_and_no_cache_entry_behind(tmp_path):
         assert len(renderer._states) == states
     finally:
         renderer.release()
+
+
+def test_a_program_first_built_after_a_size_change_is_trial_drawn_with_the_new_frame(ctx):
+    """The live window's frame budget switches render scale and size between frames; the present
+    program of the new scale (UPSAMPLE=1) is built, and trial-drawn, in the frame that switches. The
+    trial bound the frame before's textures, released by the switch (AttributeError: InvalidObject)."""
+    from playground.pipeline import Renderer
+    from render_helpers import fast_values
+
+    renderer = Renderer(ctx, frame_limit_s=60.0)  # every rebuilt program is trial-drawn, none refused
+    renderer.render(fast_values(), (32, 18))
+    renderer.render(fast_values(render_scale="quarter"), (48, 27))
+    assert renderer.history_length == 1
