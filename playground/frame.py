@@ -21,6 +21,9 @@ if TYPE_CHECKING:  # pragma: no cover
 
 #: Output pixels per clouds-pass pixel, along each side, for each ``render_scale``.
 RENDER_SCALES = {"full": 1, "half": 2, "quarter": 4}
+#: Full-resolution sizes of the view's atmosphere tables, divided by ``table_scale`` (RENDER_SCALES).
+SKY_VIEW_SIZE = (192, 108)
+AERIAL_PERSPECTIVE_SIZE = (1024, 32)  # 32 slices of 32x32 froxels; a smaller table keeps the 32 slices
 #: Most frames of the temporal window (``taa_frames``); resolve.frag holds as many slots.
 MAX_TAA_FRAMES = 8
 
@@ -106,6 +109,11 @@ class PresentPass(Pass):
         return frame.output
 
 
+def _table_size(full: tuple[int, int]):
+    """The size of a view table at the values' ``table_scale``: each side divided, rounded up."""
+    return lambda values: tuple(-(-side // RENDER_SCALES[values["table_scale"]]) for side in full)
+
+
 def _atmosphere(values: Mapping[str, Any]) -> bool:
     return bool(values["atmosphere"])
 
@@ -123,7 +131,7 @@ def default_passes() -> list[Pass]:
              enabled=_atmosphere),
         Pass("multiscattering_lut", "atmosphere/multiscattering_lut.frag", inputs=transmittance, size=(32, 32),
              cached=True, enabled=_atmosphere),
-        Pass("sky_view_lut", "atmosphere/sky_view_lut.frag", inputs=scattering, size=(192, 108), cached=True,
+        Pass("sky_view_lut", "atmosphere/sky_view_lut.frag", inputs=scattering, size=_table_size(SKY_VIEW_SIZE), cached=True,
              enabled=_atmosphere),
         # The clouds' Beer shadow map from the sun (docs/environment.md).
         Pass("cloud_shadow", "shadow/cloud_shadow.frag", inputs=noise, cached=True,
@@ -133,7 +141,7 @@ def default_passes() -> list[Pass]:
              enabled=_atmosphere, filter=moderngl.NEAREST),
         # The air between the camera and what it sees, 32 slices of 32x32 froxels, masked by the shadow map.
         Pass("aerial_perspective_lut", "atmosphere/aerial_perspective_lut.frag", inputs={**scattering, **shadow},
-             size=(1024, 32), cached=True, enabled=_atmosphere),
+             size=_table_size(AERIAL_PERSPECTIVE_SIZE), cached=True, enabled=_atmosphere),
         CloudsPass("clouds", "render/clouds.frag",
                    inputs={**noise, "u_blueNoiseTexture": "blue_noise", **transmittance, **shadow,
                            "u_skyAmbientLut": "sky_ambient_lut", "u_aerialPerspectiveLut": "aerial_perspective_lut"},

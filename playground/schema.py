@@ -260,6 +260,10 @@ PARAMS: tuple[Param, ...] = (
        "Distance of the aerial-perspective LUT's farthest slice (slices spaced quadratically).",
        1000.0, 200000.0, unit="m", log=True, requires={"atmosphere": (True,)}),
     # -- Environment: the ground, the clouds' shadows and light shafts (docs/environment.md) ----------
+    _p("table_scale", "choice", "full", "atmosphere",
+       "Resolution of the view's atmosphere tables (sky view, aerial perspective): each side, half or quarter of "
+       "it. They are rebuilt whenever the camera moves; the live window lowers it while the view moves.",
+       kind="host", choices=("full", "half", "quarter"), requires={"atmosphere": (True,)}),
     _p("cloud_shadows", "bool", True, "environment",
        "Cloud shadows: a Beer shadow map rendered from the sun over the region around the camera darkens the ground "
        "(and, with light_shafts, the air) under each cloud.", kind="define"),
@@ -330,6 +334,10 @@ PARAMS: tuple[Param, ...] = (
        "How a reduced clouds pass is upsampled: bilinear, Catmull-Rom, or edge-aware (a joint bilateral on "
        "transmittance that keeps cloud edges sharpest).",
        kind="define", choices=("bilinear", "catmull-rom", "edge-aware"), requires={"render_scale": ("half", "quarter")}),
+    _p("target_frame_ms", "float", 100.0, "output",
+       "The live window's frame time to hold while the view moves: it lowers the render scale, then its own "
+       "resolution, until a frame fits, and back to full quality once nothing moves (0: always full quality; "
+       "renders and the bench ignore it).", 0.0, 2000.0, unit="ms", kind="host"),
 )
 
 BY_NAME: dict[str, Param] = {p.name: p for p in PARAMS}

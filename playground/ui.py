@@ -267,6 +267,9 @@ class Panel:
         w, h = app.framebuffer_size()
         cpu = app.history[-1][1] if app.history else 0.0
         imgui.text(f"{w}x{h}  frame {app.frame}  {cpu:.1f} ms")
+        imgui.text(app.budget.status())
+        imgui.set_item_tooltip("While the view moves the window renders coarser frames to hold target_frame_ms; "
+                               "still, it refines to full quality (the temporal window converging).")
         if imgui.button("Pause" if app.playing else "Play"):
             app.playing = not app.playing
         imgui.set_item_tooltip("Play or pause the wind animation (Space).")

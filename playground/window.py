@@ -50,6 +50,7 @@ from .capture import FrameTimes, Screenshots
 from .controls import InputControls
 from .errors import PlaygroundError
 from .files import remove_stale_temporaries
+from .interactive import FrameBudget
 from .pipeline import Renderer
 from .session import PresetSession
 from .shaders import ShaderError
@@ -105,14 +106,18 @@ class App:
     settler : when a changed shader or preset file counts as saved (see :mod:`playground.watch`).
     frame_limit_s : a rebuilt program whose frame would take longer than this is refused with a
         message, and the last good one keeps running (F5 or :meth:`force_slow_programs` runs it anyway).
+    adaptive : hold ``target_frame_ms`` with coarser frames while the view moves (:mod:`playground.interactive`);
+        False: every frame at full quality, whatever the target.
     """
 
     def __init__(self, *, preset: str | Path | None = None, size: tuple[int, int] = (1280, 720),
                  title: str = TITLE, roots=(), glsl_root: Path = GLSL_ROOT, measure: bool = True, playing: bool = True,
-                 vsync: bool = True, settler: Settler | None = None, frame_limit_s: float | None = 2.0) -> None:
+                 vsync: bool = True, settler: Settler | None = None, frame_limit_s: float | None = 2.0,
+                 adaptive: bool = True) -> None:
         self.values: dict[str, Any] = schema.defaults()
         self.messages: deque = deque(maxlen=12)  # (level, text, time)
         self.times = FrameTimes()
+        self.budget = FrameBudget(enabled=adaptive)
         self.time = 0.0
         self.frame = 0
         self.playing = playing
@@ -310,12 +315,13 @@ class App:
         texture.repeat_x = texture.repeat_y = False
         return self.ctx.framebuffer([texture])
 
-    def _render_scene(self, size: tuple[int, int]) -> None:
-        """Render the clouds into the scene target; on failure keep the last good scene."""
+    def _render_scene(self, size: tuple[int, int], values: Mapping[str, Any]) -> None:
+        """Render ``values`` (the frame budget's level of them) into the scene target; on failure keep
+        the last good scene."""
         target = self._scene_target(size)
-        attempts = [self.values]
+        attempts = [values]
         if self._good_defines is not None:
-            attempts.append({**self.values, **self._good_defines})  # a define set that never compiled
+            attempts.append({**attempts[0], **self._good_defines})  # a define set that never compiled
         error = None
         for values in attempts:
             try:
@@ -395,7 +401,9 @@ class App:
         else:
             self.panel.rects.clear()
 
-        self._render_scene(size)
+        level = self.budget.plan(self.values)
+        self._render_scene(level.size(size), level.apply(self.values))
+        self.budget.done(self.renderer.history_length >= int(self.values["taa_frames"]))
         self._present(size)
         want_scene = self.capture or self.screenshots.want_scene
         scene = self.read_scene() if want_scene else None

@@ -150,7 +150,8 @@ def _egl_released() -> Iterator[None]:
 def make_app(display: str, monkeypatch: pytest.MonkeyPatch):
     """``make_app(**kwargs)``: a live :class:`playground.window.App` on the test display.
 
-    Small, paused and without vsync unless asked otherwise; every app is closed after the test.
+    Small, paused, without vsync and without the frame budget (playground.interactive) unless asked
+    otherwise; every app is closed after the test.
     """
     monkeypatch.setenv("DISPLAY", display)
     apps = []
@@ -161,6 +162,7 @@ def make_app(display: str, monkeypatch: pytest.MonkeyPatch):
             kwargs.setdefault("size", (256, 160))
             kwargs.setdefault("playing", False)
             kwargs.setdefault("vsync", False)
+            kwargs.setdefault("adaptive", False)  # every frame at full quality: the tests read frames back
             app = App(**kwargs)
             apps.append(app)
             return app

@@ -405,3 +405,38 @@ def test_the_window_module_screenshot_command(display, tmp_path, monkeypatch):
                             cwd=Path(__file__).resolve().parent.parent)
     assert result.returncode == 0, result.stdout + result.stderr
     assert np.asarray(Image.open(out)).shape == (120, 200, 3)
+
+
+def test_the_frame_budget_coarsens_a_moving_view_and_refines_a_still_one(make_app):
+    """A fake clock on which every frame takes 1 s (far over the 100 ms target): while the camera
+    orbits the window renders the coarsest level (a quarter clouds pass into a quarter of the window,
+    stretched); once still for the hold it renders at full quality again, and after taa_frames frames
+    its image is the one the window showed at that view before the move."""
+    app = make_app(size=(256, 160), adaptive=True)
+    clock = [0.0]
+    app.budget.clock = lambda: clock[0]
+    n = app.values["taa_frames"]
+    view = {name: app.values[name] for name in ("camera_position", "camera_target")}
+
+    def frame(move=None):
+        if move is not None:
+            move()
+        clock[0] += 1.0
+        return frames(app)[0]
+
+    before = [frame() for _ in range(n + 1)][-1]
+    assert before.shape == (160, 256, 3) and app.budget.mode == "full quality"
+    moving = [frame(lambda: app.camera.orbit(1.0, 0.0)) for _ in range(3)]
+    # The first moving frame is at the predicted level (quarter, half of the window), the later ones at
+    # the coarsest; without the budget they stay (160, 256).
+    assert moving[-1].shape == (40, 64, 3)
+    assert app.renderer._last.render_size == (16, 10)
+    assert app.budget.status().startswith("moving: clouds quarter, tables quarter, 1/4 of the window")
+    frame(lambda: app.set_params(view))  # back where it started: the last move
+
+    still = [frame() for _ in range(n)]  # each frame 1 s: the 0.25 s hold is past at the first
+    assert still[0].shape == (160, 256, 3)
+    assert app.budget.mode == "full quality" and app.renderer.history_length == n
+    # Measured 0.0 (the same values and frames); the first still frame (one of the N) 1.2, the
+    # coarsest level stretched 8.8.
+    assert np.abs(still[-1].astype(float) - before).mean() < 0.5

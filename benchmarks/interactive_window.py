@@ -1,0 +1,93 @@
+"""The live window while the camera moves and after it stops, with the frame budget off and on.
+
+    xvfb-run -s "-screen 0 1280x1024x24" python3 benchmarks/interactive_window.py [--size 1280x720]
+
+Opens the window (no vsync, animation paused) on the default preset and turns the
+camera by ``--degrees`` per frame, as a drag does: first ``--off-frames`` frames
+with the frame budget off (every frame at full quality, what the window did
+before :mod:`playground.interactive`), then ``--seconds`` with it on, its first
+``--warmup`` seconds left out (the first frame of each level compiles its
+programs). Then it stops moving and steps until the panel says "full quality"
+(the values' own render scale, the temporal window full). Both runs share the
+process, so that other work on the machine slows them alike; ``--rounds`` repeats
+the pair. Prints one JSON object: frames per second moving with the budget off
+and on, the levels it used, and the seconds from the last move to full quality.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import time
+from collections import Counter
+
+from playground.options import parse_size
+
+
+def move(app) -> float:
+    """One frame with the camera turned: the frame's wall time [s]."""
+    start = time.perf_counter()
+    app.camera.orbit(ARGS.degrees, 0.0)
+    app.step()
+    app.ctx.finish()
+    return time.perf_counter() - start
+
+
+def moving(app, seconds: float, warmup: float) -> tuple[list[float], Counter]:
+    """Frame times and levels while moving for ``seconds``, the first ``warmup`` seconds left out."""
+    times, used = [], Counter()
+    begin = time.perf_counter()
+    while time.perf_counter() - begin < seconds:
+        dt = move(app)
+        if time.perf_counter() - begin > warmup:
+            times.append(dt)
+            used[app.budget.level.label()] += 1
+    return times, used
+
+
+def settle(app, limit_s: float = 30.0) -> float:
+    """Seconds from the last move until a frame at full quality has been shown."""
+    stopped = time.perf_counter()
+    while time.perf_counter() - stopped < limit_s:
+        app.step()
+        app.ctx.finish()
+        if app.budget.mode == "full quality":
+            return time.perf_counter() - stopped
+    return float("inf")
+
+
+def main() -> None:
+    from playground.window import App
+
+    with App(size=ARGS.size, playing=False, vsync=False) as app:
+        for _ in range(3):  # the programs of the full-quality frame
+            app.step()
+        rounds = []
+        for _ in range(ARGS.rounds):
+            app.budget.enabled = False
+            off = [move(app) for _ in range(ARGS.off_frames)]
+            app.budget.enabled = True
+            on, used = moving(app, ARGS.seconds, ARGS.warmup)
+            rounds.append({
+                "off_fps": round(1.0 / statistics.median(off), 2),
+                "on_fps": round(1.0 / statistics.median(on), 2),
+                "on_fps_slowest_decile": round(1.0 / sorted(on)[int(0.9 * (len(on) - 1))], 2),
+                "on_frames": len(on),
+                "levels": dict(used),
+                "seconds_to_full_quality": round(settle(app), 2),
+            })
+    print(json.dumps({"size": "x".join(map(str, ARGS.size)), "degrees_per_frame": ARGS.degrees,
+                      "target_frame_ms": app.values["target_frame_ms"], "rounds": rounds}, indent=2))
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--size", type=parse_size, default=(1280, 720))
+    parser.add_argument("--degrees", type=float, default=0.5, help="camera turn per frame (default 0.5)")
+    parser.add_argument("--off-frames", type=int, default=3)
+    parser.add_argument("--seconds", type=float, default=12.0)
+    parser.add_argument("--warmup", type=float, default=4.0)
+    parser.add_argument("--rounds", type=int, default=2)
+    ARGS = parser.parse_args()
+    main()
