@@ -81,6 +81,7 @@ uniform int u_taaIndex;      // k = frame mod N, this frame's place in the windo
 uniform vec2 u_pixelJitter;  // the k-th N-rooks offset inside the pixel [render px]
 uniform float u_detailMinimum; // least value of the detail noise's FBM (bounds its erosion)
 uniform float u_detailMean;    // its mean (erodes the light march's cheap samples)
+uniform vec2 u_shadowOrigin;   // the camera's ground point (x, z) snapped to the shadow map's texels [m]
 """
 
 
@@ -92,6 +93,16 @@ def render_size(values: Mapping[str, Any], size: tuple[int, int]) -> tuple[int, 
     """Size of the clouds pass for an output of ``size``: each side divided by the scale, rounded up."""
     scale = RENDER_SCALES[values["render_scale"]]
     return (-(-size[0] // scale), -(-size[1] // scale))
+
+
+def shadow_origin(values: Mapping[str, Any]) -> tuple[float, float]:
+    """The shadow map's origin o (glsl/shadow/shadow_frame.glsl): the camera's (x, z) snapped to the map's
+    texel grid, so that the map does not swim as the camera moves. Computed here rather than in the
+    shader so that the map, a cached pass keyed on what it reads, is rebuilt only when o moves, not
+    at every step of a moving camera."""
+    texel = 2.0 * float(values["shadow_extent"]) / int(values["shadow_map_size"])
+    x, _, z = values["camera_position"]
+    return (math.floor(x / texel) * texel, math.floor(z / texel) * texel)
 
 
 def pixel_offsets(taa_frames: int) -> np.ndarray:
@@ -389,7 +400,8 @@ class Renderer:
         rsize = render_size(values, size)
         builtins = {"u_time": float(time), "u_frame": int(frame), "u_resolution": (float(width), float(height)),
                     "u_renderScale": float(scale), "u_taaFrames": n, "u_taaIndex": k, "u_pixelJitter": offset,
-                    "u_detailMinimum": self._noise.detail_minimum, "u_detailMean": self._noise.detail_mean}
+                    "u_detailMinimum": self._noise.detail_minimum, "u_detailMean": self._noise.detail_mean,
+                    "u_shadowOrigin": shadow_origin(values)}
         if output is None:
             output = self.target("output", size, 4, "f1")
         textures, versions = self._resources()

@@ -426,11 +426,16 @@ def test_the_look_up_tables_are_rebuilt_only_when_what_they_read_changes():
     assert ran(runs_after(r, air)) == set(LUTS) - {"cloud_shadow"}
     assert ran(runs_after(r, schema.override(air, {"exposure": 2.0}, "test"))) == set()
     moved = schema.override(air, {"exposure": 2.0, "camera_position": (-2500.0, 900.0, 300.0)}, "test")
-    after_move = ran(runs_after(r, moved))  # the shadow map reruns too: it keys on the camera, not its snapped texel
-    assert "aerial_perspective_lut" in after_move and not after_move & {"transmittance_lut", "multiscattering_lut"}
+    # Within one of the shadow map's 2.5 km texels (extent 20 km, 16 texels): the map keeps, since it keys
+    # on the snapped origin. Planted: shadow_frame.glsl snapping u_cameraPosition again makes it rerun here.
+    after_move = ran(runs_after(r, moved))
+    assert "aerial_perspective_lut" in after_move and not after_move & {"transmittance_lut", "multiscattering_lut",
+                                                                        "cloud_shadow"}
+    across = schema.override(moved, {"camera_position": (-2500.0, 900.0, 2600.0)}, "test")
+    assert "cloud_shadow" in ran(runs_after(r, across))  # into the next texel
     # The wind moves the clouds: a new shadow map, and the tables that read it (the light shafts'
     # aerial volume, the sky's ambient light with its shadowed ground).
-    assert ran(runs_after(r, moved, time=5.0)) == {"cloud_shadow", "aerial_perspective_lut", "sky_ambient_lut"}
+    assert ran(runs_after(r, across, time=5.0)) == {"cloud_shadow", "aerial_perspective_lut", "sky_ambient_lut"}
 
 
 # ---- the environment's parameters on the command line --------------------------------------------------
@@ -442,7 +447,7 @@ BAD = {
     "light_shafts": "maybe", "atmosphere": "maybe", "rayleigh_scattering": "-1,13,33",
     "rayleigh_scale_height": "0", "mie_scattering": "-4", "mie_absorption": "-1", "mie_scale_height": "0",
     "mie_g": "1.5", "ozone_absorption": "0.6,-1,0.08", "ozone_center": "-5000", "ozone_width": "0",
-    "ground_albedo": "0.3,0.3,1.5", "atmosphere_height": "0", "sun_angular_radius": "0",
+    "ground_albedo": "0.3,0.3,1.5", "atmosphere_height": "0", "sun_angular_radius": "0", "table_scale": "eighth",
     "multiple_scattering_lut": "maybe", "aerial_perspective_distance": "0",
 }
 

@@ -2,7 +2,8 @@
 // around the camera. Texel (u, v) is a ray toward -l (l: the direction to the sun)
 // through the point o + (2u - 1) X e + (2v - 1) Y e, where o is the camera's
 // ground point snapped to the texel grid (so that the map does not swim as the
-// camera moves), X, Y span the plane perpendicular to l, and e = u_shadowExtent.
+// camera moves; u_shadowOrigin, snapped on the host so that the map is rebuilt
+// only when o moves), X, Y span the plane perpendicular to l, and e = u_shadowExtent.
 // Depth along a ray is measured from the plane through o + l D, D far enough
 // that every texel's ray starts above the layer: d(p) = D - dot(p - o, l).
 //
@@ -26,9 +27,7 @@ ShadowFrame shadowFrame() {
     f.l = sunDirection();
     // Below the horizon the map looks straight down: a sun there lights nothing anyway.
     if (f.l.y < 0.02) f.l = normalize(vec3(f.l.x, 0.02, f.l.z));
-    float texel = 2.0 * u_shadowExtent / float(u_shadowMapSize);
-    vec2 snapped = floor(u_cameraPosition.xz / texel) * texel;
-    f.origin = vec3(snapped.x, 0.0, snapped.y);
+    f.origin = vec3(u_shadowOrigin.x, 0.0, u_shadowOrigin.y);
     vec3 side = abs(f.l.y) > 0.999 ? vec3(1.0, 0.0, 0.0) : normalize(cross(vec3(0.0, 1.0, 0.0), f.l));
     f.x = side;
     f.y = cross(f.l, side);
