@@ -173,7 +173,8 @@ class Renderer:
     _states: ProgramStates = field(init=False)
     _queries: dict[str, moderngl.Query] = field(default_factory=dict)
     _reported: set = field(default_factory=set)
-    _last: Frame | None = None  # the frame being rendered, else the last one: for trial draws of rebuilt programs
+    _last: Frame | None = None  # the last frame, for trial draws of rebuilt programs
+    _frame: Frame | None = None  # the frame being rendered: the textures a program built during it is tried on
     _trial: _Target | None = None
 
     def __post_init__(self) -> None:
@@ -282,9 +283,9 @@ class Renderer:
         frame sent, or when a trial draw at a small size predicts a frame slower than
         :attr:`frame_limit_s`.
         """
-        frame = self._last
-        if frame is None:
-            return
+        if self._last is None:
+            return  # the first frame: there is no last good program to keep
+        frame = self._frame if self._frame is not None else self._last
         fragment = Path(key[1])
         owner = next((p for p in self.passes if self.glsl_root / p.fragment == fragment), None)
         if owner is None:
@@ -409,7 +410,7 @@ class Renderer:
         self._advance_window(values, state, k)
         # From here on, a program first built in this frame is trial-drawn with this frame's textures:
         # a changed size released the last frame's.
-        self._last = state
+        self._frame = state
         self.jitter = (k, offset)
 
         self.ctx.disable(moderngl.BLEND | moderngl.DEPTH_TEST | moderngl.CULL_FACE)
@@ -419,10 +420,10 @@ class Renderer:
             for p in self.passes:
                 if p.is_enabled(values):
                     ran.append(self._run(p, state))
-        except BaseException:
-            self._last = None  # a frame cut short lacks the textures of its later passes
-            raise
+        finally:
+            self._frame = None
         self._report_ignored(values, ran)
+        self._last = state
         self._states.prune(self.programs.programs)
         self._collect_timings()
         return output

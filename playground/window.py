@@ -17,7 +17,8 @@ compiles it like any edited file.
 The window's other jobs live beside it: the camera and sun moves
 (:mod:`playground.camera`), mouse and keys (:mod:`playground.controls`), the
 open preset (:mod:`playground.session`), screenshots and frame times
-(:mod:`playground.capture`).
+(:mod:`playground.capture`), and the frame budget that coarsens a moving view
+(:mod:`playground.interactive`).
 
 Faults never stop the window: a shader that does not compile keeps the last
 good program running and shows an overlay with the mapped file, line and

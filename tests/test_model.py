@@ -176,7 +176,12 @@ def _requirements(p: schema.Param) -> dict:
     return {**needs, **_SCENE.get(p.name, {})}
 
 
-@pytest.mark.parametrize("param", [p for p in schema.PARAMS if p.name != "view"], ids=lambda p: p.name)
+#: The live window's frame budget, which renders ignore (tests/test_interactive.py checks it).
+_WINDOW_ONLY = ("target_frame_ms",)
+
+
+@pytest.mark.parametrize("param", [p for p in schema.PARAMS if p.name != "view" and p.name not in _WINDOW_ONLY],
+                         ids=lambda p: p.name)
 def test_every_parameter_changes_the_image(param):
     base = fast_values(**{**_requirements(param), "max_steps": 160, "step_size": 180.0})
     changed = schema.override(base, {param.name: _changed_value(param)}, "test")
