@@ -37,6 +37,9 @@ CLOUDS_PIXEL_WEIGHT = 10.0
 SHADOW_MAP_MIN = 16
 #: Weight of the newest frame time in a level's running estimate.
 SMOOTHING = 0.5
+#: Seconds after which a level's own measurement gives way to the prediction from the other levels, so
+#: that a level timed during a passing load (another program, a compile) is tried again.
+EXPIRY_S = 5.0
 
 
 @dataclass(frozen=True)
@@ -102,6 +105,8 @@ class FrameBudget:
         self.mode = "full quality"
         self.level = Level("full")  # the level of the frame being rendered
         self._estimates: dict[Level, float] = {}  # ms per frame, smoothed
+        self._timed: dict[Level, float] = {}  # when each level was last timed
+        self._now = 0.0
         self._visited: set[Level] = set()  # levels whose first frame (which compiles their programs) is past
         self._previous: dict[str, Any] | None = None
         self._last_change = -math.inf
@@ -110,7 +115,7 @@ class FrameBudget:
 
     def plan(self, values: Mapping[str, Any]) -> Level:
         """The level of the frame about to be rendered from ``values``."""
-        now = self.clock()
+        now = self._now = self.clock()
         if self._started is not None:
             self._record(self.level, (now - self._started) * 1e3)
         self._started = now
@@ -130,14 +135,23 @@ class FrameBudget:
             self.mode = "full quality"
 
     def estimate(self, level: Level) -> float | None:
-        """The frame time expected at ``level`` [ms]: its own measurements, else scaled from the nearest
-        measured level by :meth:`Level.relative_cost`; None before any frame was timed."""
-        if level in self._estimates:
+        """The frame time expected at ``level`` [ms]: its own measurements for EXPIRY_S; else a line
+        t = a + b c in the level's :meth:`Level.relative_cost` c through the two other measured levels
+        nearest in cost (a: what a frame costs whatever its size, the panel and the window's blit;
+        a, b >= 0), or c scaled from the one other measured level; None before any frame was timed."""
+        if level in self._estimates and self._now - self._timed[level] < EXPIRY_S:
             return self._estimates[level]
-        if not self._estimates:
-            return None
-        known = min(self._estimates, key=lambda m: abs(math.log(m.relative_cost() / level.relative_cost())))
-        return self._estimates[known] * level.relative_cost() / known.relative_cost()
+        cost = level.relative_cost()
+        others = [m for m in self._estimates if m != level]
+        known = sorted(others, key=lambda m: abs(math.log(m.relative_cost() / cost)))[:2]
+        if not known:
+            return self._estimates.get(level)
+        if len(known) == 1:
+            return self._estimates[known[0]] * cost / known[0].relative_cost()
+        (c0, t0), (c1, t1) = sorted((m.relative_cost(), self._estimates[m]) for m in known)
+        slope = max(0.0, (t1 - t0) / (c1 - c0))
+        fixed = max(0.0, t0 - slope * c0)
+        return fixed + slope * cost
 
     def status(self) -> str:
         """The panel's line: the mode, and the level while moving."""
@@ -152,7 +166,11 @@ class FrameBudget:
             self._visited.add(level)
             return
         old = self._estimates.get(level)
-        self._estimates[level] = ms if old is None else (1.0 - SMOOTHING) * old + SMOOTHING * ms
+        if old is None or self._now - self._timed[level] >= EXPIRY_S:
+            self._estimates[level] = ms  # the old measurement is stale: start afresh
+        else:
+            self._estimates[level] = (1.0 - SMOOTHING) * old + SMOOTHING * ms
+        self._timed[level] = self._now
 
     def _fitting(self, ladder: tuple[Level, ...], target: float) -> Level:
         """The finest level expected to fit ``target``; the coarsest when none is, or nothing was timed."""

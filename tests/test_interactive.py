@@ -63,6 +63,37 @@ def test_moving_drops_to_the_finest_level_that_holds_the_target(target, finest):
     assert budget.mode == "moving" and budget.status().startswith("moving: clouds quarter, tables quarter")
 
 
+class LoadedMachine(SlowMachine):
+    """A quieter machine (a fixed 25 ms a frame for the panel and the blit) whose first timed frames at
+    quarter/2 fall in a passing load."""
+
+    COST_MS = {("full", 1): 2000.0, ("half", 1): 700.0, ("quarter", 1): 300.0, ("quarter", 2): 90.0,
+               ("quarter", 4): 40.0}
+
+    def render(self, level) -> float:
+        key = (level.render_scale, level.divisor)
+        ms = self.COST_MS[key] + (0.0 if level in self.seen else COMPILE_MS)
+        self.seen.add(level)
+        self.loaded = getattr(self, "loaded", 0) + (key == ("quarter", 2))
+        ms += 200.0 if key == ("quarter", 2) and self.loaded <= 3 else 0.0
+        self.now += ms / 1e3
+        return ms
+
+
+def test_a_level_timed_under_a_passing_load_is_tried_again():
+    machine = LoadedMachine()
+    budget = FrameBudget(clock=machine)
+    values = schema.defaults()
+    run(budget, machine, values, 3, move=False)
+    moved = run(budget, machine, values, 400, move=True)  # 16 s at 40 ms
+    # quarter/2 timed at 290 ms (twice, EXPIRY_S apart), quarter/4 meanwhile; then quarter/2 again,
+    # predicted on the line through full and quarter/4 (95 ms), and kept at its 90 ms. Without the
+    # expiry: quarter/4 to the end; with a stale time averaged into the new one: back to quarter/4 after
+    # each try (140 ms).
+    assert [ms for _, ms in moved[-20:]] == [90.0] * 20
+    assert sum(level.divisor == 4 for level, _ in moved) > 50
+
+
 def test_still_returns_to_full_quality_within_the_hold_and_then_converges():
     machine = SlowMachine()
     budget = FrameBudget(clock=machine)
