@@ -83,6 +83,7 @@ uniform float u_detailMinimum; // least value of the detail noise's FBM (bounds 
 uniform float u_detailMean;    // its mean (erodes the light march's cheap samples)
 uniform float u_detailMaximum; // its greatest value (bounds the inverted detail's erosion)
 uniform int u_detailFrequency; // Worley cells per tile of its first octave (detail_frequency)
+uniform vec2 u_shadowOrigin;   // the camera's ground point (x, z) snapped to the shadow map's texels [m]
 """
 
 
@@ -94,6 +95,16 @@ def render_size(values: Mapping[str, Any], size: tuple[int, int]) -> tuple[int, 
     """Size of the clouds pass for an output of ``size``: each side divided by the scale, rounded up."""
     scale = RENDER_SCALES[values["render_scale"]]
     return (-(-size[0] // scale), -(-size[1] // scale))
+
+
+def shadow_origin(values: Mapping[str, Any]) -> tuple[float, float]:
+    """The shadow map's origin o (glsl/shadow/shadow_frame.glsl): the camera's (x, z) snapped to the map's
+    texel grid, so that the map does not swim as the camera moves. Computed here rather than in the
+    shader so that the map, a cached pass keyed on what it reads, is rebuilt only when o moves, not
+    at every step of a moving camera."""
+    texel = 2.0 * float(values["shadow_extent"]) / int(values["shadow_map_size"])
+    x, _, z = values["camera_position"]
+    return (math.floor(x / texel) * texel, math.floor(z / texel) * texel)
 
 
 def pixel_offsets(taa_frames: int) -> np.ndarray:
@@ -425,7 +436,8 @@ class Renderer:
         builtins = {"u_time": float(time), "u_frame": int(frame), "u_resolution": (float(width), float(height)),
                     "u_renderScale": float(scale), "u_taaFrames": n, "u_taaIndex": k, "u_pixelJitter": offset,
                     "u_detailMinimum": self._noise.detail_minimum, "u_detailMean": self._noise.detail_mean,
-                    "u_detailMaximum": self._noise.detail_maximum, "u_detailFrequency": int(values["detail_frequency"])}
+                    "u_detailMaximum": self._noise.detail_maximum, "u_detailFrequency": int(values["detail_frequency"]),
+                    "u_shadowOrigin": shadow_origin(values)}
         if output is None:
             output = self.target("output", size, 4, "f1")
         textures, versions = self._resources()

@@ -17,7 +17,8 @@ compiles it like any edited file.
 The window's other jobs live beside it: the camera and sun moves
 (:mod:`playground.camera`), mouse and keys (:mod:`playground.controls`), the
 open preset (:mod:`playground.session`), screenshots and frame times
-(:mod:`playground.capture`), clips recorded (:mod:`playground.recording`).
+(:mod:`playground.capture`), clips recorded (:mod:`playground.recording`), and the frame
+budget that coarsens a moving view (:mod:`playground.interactive`).
 
 Faults never stop the window: a shader that does not compile keeps the last
 good program running and shows an overlay with the mapped file, line and
@@ -50,6 +51,7 @@ from .capture import FrameTimes, Screenshots
 from .controls import InputControls
 from .errors import PlaygroundError
 from .files import remove_stale_temporaries
+from .interactive import FrameBudget
 from .pipeline import Renderer
 from .recording import Recording
 from .session import PresetSession
@@ -108,15 +110,18 @@ class App:
     frame_limit_s : a rebuilt program whose frame would take longer than this is refused with a
         message, and the last good one keeps running (F5 or :meth:`force_slow_programs` runs it anyway).
     tour : the chapters of a guided tour (:func:`playground.tour.load`); the window opens at the first.
+    adaptive : hold ``target_frame_ms`` with coarser frames while the view moves (:mod:`playground.interactive`);
+        False: every frame at full quality, whatever the target.
     """
 
     def __init__(self, *, preset: str | Path | None = None, size: tuple[int, int] = (1280, 720),
                  title: str = TITLE, roots=(), glsl_root: Path = GLSL_ROOT, measure: bool = True, playing: bool = True,
                  vsync: bool = True, settler: Settler | None = None, frame_limit_s: float | None = 2.0,
-                 tour: list[Chapter] | None = None) -> None:
+                 tour: list[Chapter] | None = None, adaptive: bool = True) -> None:
         self.values: dict[str, Any] = schema.defaults()
         self.messages: deque = deque(maxlen=12)  # (level, text, time)
         self.times = FrameTimes()
+        self.budget = FrameBudget(enabled=adaptive)
         self.time = 0.0
         self.frame = 0
         self.playing = playing
@@ -317,12 +322,13 @@ class App:
         texture.repeat_x = texture.repeat_y = False
         return self.ctx.framebuffer([texture])
 
-    def _render_scene(self, size: tuple[int, int]) -> None:
-        """Render the clouds into the scene target; on failure keep the last good scene."""
+    def _render_scene(self, size: tuple[int, int], values: Mapping[str, Any]) -> None:
+        """Render ``values`` (the frame budget's level of them) into the scene target; on failure keep
+        the last good scene."""
         target = self._scene_target(size)
-        attempts = [self.values]
+        attempts = [values]
         if self._good_defines is not None:
-            attempts.append({**self.values, **self._good_defines})  # a define set that never compiled
+            attempts.append({**attempts[0], **self._good_defines})  # a define set that never compiled
         error = None
         for values in attempts:
             try:
@@ -406,7 +412,9 @@ class App:
         else:
             self.panel.rects.clear()
 
-        self._render_scene(size)
+        level = self.budget.plan(self.values)
+        self._render_scene(level.size(size), level.apply(self.values))
+        self.budget.done(self.renderer.history_length >= int(self.values["taa_frames"]))
         self._present(size)
         want_scene = self.capture or self.screenshots.want_scene or self.recording.want_scene
         scene = self.read_scene() if want_scene else None

@@ -122,3 +122,16 @@ def test_a_new_program_at_a_new_render_scale_is_tried_on_this_frames_targets(mak
     assert app.set_params({"render_scale": "full", "view": "atmosphere"})
     assert app.step()
     assert app.renderer.last_values["view"] == "atmosphere" and app.overlay_lines() == []
+
+
+def test_a_program_first_built_after_a_size_change_is_trial_drawn_with_the_new_frame(ctx):
+    """The live window's frame budget switches render scale and size between frames; the present
+    program of the new scale (UPSAMPLE=1) is built, and trial-drawn, in the frame that switches. The
+    trial bound the frame before's textures, released by the switch (AttributeError: InvalidObject)."""
+    from playground.pipeline import Renderer
+    from render_helpers import fast_values
+
+    renderer = Renderer(ctx, frame_limit_s=60.0)  # every rebuilt program is trial-drawn, none refused
+    renderer.render(fast_values(), (32, 18))
+    renderer.render(fast_values(render_scale="quarter"), (48, 27))
+    assert renderer.history_length == 1
