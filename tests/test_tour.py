@@ -180,7 +180,9 @@ def test_playground_tour_opens_at_chapter_1_and_page_down_reaches_the_last_with_
     real_init, real_step = window.App.__init__, window.App.step
 
     def init(self, **kwargs):
-        real_init(self, **{**kwargs, "vsync": False, "playing": False})
+        # adaptive=False: the frame budget renders a changed view coarser for a moment (tests/test_interactive.py);
+        # here every frame must show the chapter's values as the file gives them.
+        real_init(self, **{**kwargs, "vsync": False, "playing": False, "adaptive": False})
         opened.append(self)
 
     def step(self):
