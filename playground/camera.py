@@ -29,6 +29,17 @@ def orbit_vector(v: np.ndarray, yaw_deg: float, pitch_deg: float, limit: float =
     return r * np.array([math.sin(yaw) * math.cos(pitch), math.sin(pitch), -math.cos(yaw) * math.cos(pitch)])
 
 
+def _sphere_hits(o: np.ndarray, d: np.ndarray, r: float) -> list[float]:
+    """The ray parameters where o + t d (d unit, o from the sphere's centre) crosses the sphere of radius r,
+    in float64 (metres stay exact at planet sizes)."""
+    b = float(np.dot(o, d))
+    disc = b * b - (float(np.dot(o, o)) - r * r)
+    if disc < 0.0:
+        return []
+    root = np.sqrt(disc)
+    return [-b - root, -b + root]
+
+
 class CameraControl:
     """Camera and sun moves on the window's values.
 
@@ -98,6 +109,33 @@ class CameraControl:
         ndc = np.array([(u * 2 - 1) * w / max(h, 1), v * 2 - 1]) * half
         d = forward + ndc[0] * right + ndc[1] * up
         return d / np.linalg.norm(d)
+
+    def map_point(self, x: float, y: float) -> tuple[float, float]:
+        """The world (x, z) under window point (x, y) in the top-down map views (``coverage``, ``type``):
+        the host's copy of ``mapPosition`` in glsl/render/clouds.frag (one tile across the height, -z up)."""
+        w, h = self._window_size()
+        values = self._values()
+        u, v = x / max(w, 1) - 0.5, 0.5 - y / max(h, 1)
+        scale = values["coverage_scale"]
+        pos = values["camera_position"]
+        return pos[0] + u * w / max(h, 1) * scale, pos[2] - v * scale
+
+    def altitude_point(self, x: float, y: float, altitude: float) -> np.ndarray | None:
+        """Where the view ray through window point (x, y) first meets the sphere of ``altitude`` above the
+        planet (the layer's geometry in glsl/model/layer.glsl), or None where it does not: it misses, points
+        away, or meets the ground first from below."""
+        origin, _ = self._camera()
+        d = self.view_ray(x, y)
+        radius = float(self._values()["planet_radius"])
+        centre = np.array([0.0, -radius, 0.0])
+        hits = [t for t in _sphere_hits(origin - centre, d, radius + altitude) if t > 0.0]
+        if not hits:
+            return None
+        t = min(hits)
+        ground = [g for g in _sphere_hits(origin - centre, d, radius) if g > 0.0]
+        if ground and min(ground) < t:
+            return None
+        return origin + t * d
 
     def point_sun(self, x: float, y: float) -> None:
         """Put the sun in the direction under window point (x, y) (Ctrl+left or middle drag)."""

@@ -42,7 +42,10 @@ class InputControls:
         right = glfw.get_mouse_button(window, glfw.MOUSE_BUTTON_RIGHT) == glfw.PRESS
         middle = glfw.get_mouse_button(window, glfw.MOUSE_BUTTON_MIDDLE) == glfw.PRESS
         ctrl = any(glfw.get_key(window, k) == glfw.PRESS for k in (glfw.KEY_LEFT_CONTROL, glfw.KEY_RIGHT_CONTROL))
-        if self._drag is None and not io.want_capture_mouse:
+        if app.painter.active:  # the drags paint the map (playground/weather_panel.py) instead
+            app.painter.handle(x, y, left, right, io.want_capture_mouse)
+            self._drag = None
+        elif self._drag is None and not io.want_capture_mouse:
             if middle or (left and ctrl):
                 self._drag = "sun"
             elif left:

@@ -10,7 +10,9 @@ is refused with one line.
 from __future__ import annotations
 
 import io
+import math
 from pathlib import Path
+from typing import Any, Mapping
 
 import numpy as np
 
@@ -37,16 +39,53 @@ def brush_mask(size: int, centre: tuple[float, float], radius: float) -> np.ndar
     return dx[None, :] ** 2 + dy[:, None] ** 2 <= radius * radius
 
 
-def stroke(layer: np.ndarray, what: str, centre: tuple[float, float], radius: float, strength: float,
-           erase: bool = False) -> np.ndarray:
-    """A copy of ``layer`` with one dab of the brush: ``what`` ('coverage' or 'type') raised by ``strength``
-    (0..1 of the full range) under it, or lowered with ``erase``."""
+def segment_mask(size: int, start: tuple[float, float], end: tuple[float, float], radius: float) -> np.ndarray:
+    """The texels a brush passes over from ``start`` to ``end`` (texels, the shorter way round the periodic
+    tile): round dabs at most a quarter of the radius apart, so that the union misses less than 1 % of the
+    radius at the stroke's edge."""
+    d = (np.asarray(end, float) - np.asarray(start, float) + size / 2) % size - size / 2
+    n = max(1, int(np.ceil(np.hypot(*d) / max(radius / 4.0, 0.25))))
+    mask = np.zeros((size, size), bool)
+    for k in range(n + 1):
+        mask |= brush_mask(size, tuple(np.asarray(start, float) + d * k / n), radius)
+    return mask
+
+
+def apply(layer: np.ndarray, what: str, mask: np.ndarray, strength: float, erase: bool = False) -> np.ndarray:
+    """A copy of ``layer`` with ``what`` ('coverage' or 'type') raised by ``strength`` (0..1 of the full
+    range) where ``mask`` is set, or lowered with ``erase``."""
     out = layer.copy()
-    mask = brush_mask(layer.shape[0], centre, radius)
     channel = out[..., CHANNELS[what]]
     delta = round(127 * strength) * (-1 if erase else 1)
     channel[mask] = np.clip(channel[mask].astype(int) + delta, 1, 255).astype(np.uint8)
     return out
+
+
+def stroke(layer: np.ndarray, what: str, centre: tuple[float, float], radius: float, strength: float,
+           erase: bool = False) -> np.ndarray:
+    """A copy of ``layer`` with one dab of the brush at ``centre`` (see :func:`apply`)."""
+    return apply(layer, what, brush_mask(layer.shape[0], centre, radius), strength, erase)
+
+
+def resized(layer: np.ndarray, size: int) -> np.ndarray:
+    """The layer at another ``weather_size`` (nearest texel), so that it always matches the map it paints."""
+    if layer.shape[0] == size:
+        return layer
+    index = ((np.arange(size) + 0.5) * layer.shape[0] / size).astype(int)
+    return layer[index][:, index].copy()
+
+
+def map_texel(values: Mapping[str, Any], time: float, xz: tuple[float, float], size: int) -> tuple[float, float]:
+    """The weather map's texel position (x then y, in texels) that the cloud model reads at world (x, z):
+    the host's copy of ``weatherAt`` in glsl/model/coverage.glsl and ``windOffset`` in glsl/model/wind.glsl
+    (the noise drifts with the wind; the simulated weather's map is read where it is)."""
+    x, z = float(xz[0]), float(xz[1])
+    if values["weather"] != "simulated":
+        a = math.radians(values["wind_direction"])
+        drift = values["wind_speed"] * time
+        x, z = x - math.sin(a) * drift, z + math.cos(a) * drift
+    scale = values["coverage_scale"]
+    return (x / scale % 1.0) * size, (z / scale % 1.0) * size
 
 
 def path_for(preset_path: str | Path) -> Path:

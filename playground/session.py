@@ -2,7 +2,8 @@
 
 :class:`PresetSession` loads a preset into the window's values, watches its
 file so that a saved edit applies the values that changed in it (sliders moved
-by hand keep theirs), and saves the current values as a preset, atomically. A
+by hand keep theirs), and saves the current values as a preset, atomically;
+the preset's painted layer (:mod:`playground.paint`) is loaded and saved with it. A
 preset that does not read changes nothing: the reason is kept in
 :attr:`PresetSession.error` for the overlay, and the file stays watched so that
 fixing it applies it.
@@ -14,7 +15,7 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from . import PRESETS_ROOT, presets, schema
+from . import PRESETS_ROOT, paint, presets, schema
 from .errors import PlaygroundError
 from .shaders import display_path
 from .watch import FileWatcher, Settler
@@ -69,8 +70,19 @@ class PresetSession:
         app.values = values
         self._values = dict(values)
         self._loaded(preset)
+        self._load_paint(path)
         app.set_title(preset.name)
         return True
+
+    def _load_paint(self, path: Path) -> None:
+        """The preset's painted layer (``NAME.paint.png`` beside it) onto the map; a broken one is reported
+        and the map is left unpainted."""
+        try:
+            layer = presets.paint_layer(path, self.app.values["weather_size"])
+        except PlaygroundError as exc:
+            self.app.message(str(exc), "error")
+            layer = None
+        self.app.painter.set_layer(layer)
 
     def _loaded(self, preset: presets.Preset) -> None:
         self.error = None
@@ -119,13 +131,19 @@ class PresetSession:
         self._loaded(preset)
 
     def save(self, target: str | Path, description: str = "", *, overwrite: bool = False) -> Path:
-        """Save the values that differ from the defaults as a preset (atomically).
+        """Save the values that differ from the defaults as a preset (atomically), and the painted layer
+        beside it as ``NAME.paint.png`` (an unpainted map removes an old one, so that the preset loads back
+        as it was saved).
 
         Raises :class:`PlaygroundError` when the file exists and ``overwrite``
         is False, or when it cannot be written (the old file is then intact).
         The saved file becomes the open, watched preset.
         """
-        path = presets.save(self.target(target), self.app.values, description, overwrite=overwrite)
+        layer = self.app.painter.layer
+        path = presets.save(self.target(target), self.app.values, description, overwrite=overwrite, paint=layer)
+        stale = paint.path_for(path)
+        if layer is None and stale.is_file():  # an older painting beside it would come back with the preset
+            stale.unlink()
         self._open(path)
         self._values = dict(self.app.values)
         self.error, self.unknown = None, []

@@ -239,6 +239,7 @@ class Panel:
             self._window_rect("params")
             self._draw_time()
             self._draw_views()
+            app.painter.draw()
             self._draw_params()
             self._draw_presets()
             self._draw_screenshot()

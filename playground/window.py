@@ -16,7 +16,8 @@ compiles it like any edited file.
 
 The window's other jobs live beside it: the camera and sun moves
 (:mod:`playground.camera`), mouse and keys (:mod:`playground.controls`), the
-open preset (:mod:`playground.session`), screenshots and frame times
+open preset (:mod:`playground.session`), painting the map
+(:mod:`playground.weather_panel`), screenshots and frame times
 (:mod:`playground.capture`), clips recorded (:mod:`playground.recording`).
 
 Faults never stop the window: a shader that does not compile keeps the last
@@ -55,6 +56,7 @@ from .recording import Recording
 from .session import PresetSession
 from .shaders import ShaderError
 from .tour import Chapter, TourController
+from .weather_panel import Painter
 from .watch import Settler
 
 log = logging.getLogger(__name__)
@@ -154,6 +156,7 @@ class App:
         self._scene: moderngl.Framebuffer | None = None
         self._init_imgui()
         self.panel = ui.Panel(self)
+        self.painter = Painter(self)  # before the preset, which brings its painted layer
         self.load_preset(preset_file)
         self.tour = TourController(self, tour) if tour else None
 
