@@ -102,12 +102,14 @@ def test_a_drag_in_the_coverage_view_paints_exactly_the_texels_under_the_brush(m
     app.step()
     buttons.add(glfw.MOUSE_BUTTON_LEFT)
     app.step()
-    # Planted: no wind offset (the simulated mode's lookup in noise mode): 0 of the 81 texels in place.
+    # Planted: no wind offset (the simulated mode's lookup in noise mode): 160 texels differ (the disc lies
+    # elsewhere); ignoring imgui's want_capture_mouse paints through the panel above (layer not None).
     np.testing.assert_array_equal(changed(painter.layer), disc(a, 5.0))
     assert (painter.layer[disc(a, 5.0), 0] == 255).all() and (painter.layer[..., 1] == paint.NEUTRAL).all()
 
-    # The picture agrees: the coverage view brightens around the pointer (measured: centroid 0.3 px off;
-    # planted without the wind offset, the blob lies 171 px away and the centroid test fails).
+    # The picture agrees: the coverage view brightens around the pointer or its copies a tile apart.
+    # Measured: 84 pixels, the farthest 4.5 px from the pointer (bound 5.4), the centroid 0.66 px off
+    # (bound 1); planted without the wind offset: farthest 30.4 px, centroid 26.9 px off.
     after = app.last_scene
     lit = np.argwhere(np.abs(after.astype(int) - before).max(axis=2) > 20)
     tile = h  # the view repeats the tile every window height
@@ -116,7 +118,8 @@ def test_a_drag_in_the_coverage_view_paints_exactly_the_texels_under_the_brush(m
     assert np.hypot(*off.mean(axis=0)) < 1.0
 
     # Dragged on with the button held: the stroke covers the capsule between both points, each texel raised
-    # once (the union of dabs a quarter radius apart misses 0.04 texels of its radius at most).
+    # once (the union of dabs a quarter radius apart misses 0.04 texels of its radius at most; planted, dabs
+    # at the two ends only, the inner capsule is not covered).
     px2, py2 = 350.0, 150.0
     xz2 = (4000.0 + (px2 / w - 0.5) * w / h * SCALE, -24700.0 - (0.5 - py2 / h) * SCALE)
     b = wind_texels(app.values, app.time, xz2)
@@ -134,7 +137,7 @@ def test_a_drag_in_the_coverage_view_paints_exactly_the_texels_under_the_brush(m
     app.step()
     buttons.add(glfw.MOUSE_BUTTON_RIGHT)
     app.step()
-    app.step()  # held still: a stroke lowers each texel once
+    app.step()  # held still: a stroke lowers each texel once (planted, each frame's dab added again: 79 differ)
     expected = np.clip(paint.NEUTRAL + 127 * mask - 127 * disc(a, 5.0), 1, 255)  # 128 there again
     np.testing.assert_array_equal(painter.layer[..., 0], expected)
 
@@ -162,9 +165,9 @@ def test_in_the_final_view_the_brush_lands_on_the_cloud_base_under_the_pointer(m
     sky = app.last_scene
     buttons.add(glfw.MOUSE_BUTTON_LEFT)
     app.step()
-    # Planted: the ray's crossing of the flat plane y = cloud_bottom instead of the sphere: 45 of the 197
-    # texels in place (the target lies 13 km out, where the planet's curve lowers the base by 15 m... and the
-    # plane meets the ray 3 texels further on).
+    # Planted: the ray's crossing of the flat plane y = cloud_bottom instead of the sphere: 40 of the texels
+    # differ (of the 200 in the disc; 13 km out the planet's curve lowers the base by 14 m, and the ray at
+    # 5.5 degrees meets the plane about 1.2 texels further on).
     np.testing.assert_array_equal(changed(painter.layer), disc(wind_texels(app.values, app.time, target_xz), 8.0))
     for _ in range(3):  # the temporal filter's window fills with the new map
         app.step()
@@ -198,9 +201,9 @@ def test_a_preset_saved_from_the_window_brings_its_painting_back(make_app, butto
     weather = app.renderer.weather_map()
 
     path = app.save_preset(tmp_path / "mine", "painted")
-    assert (tmp_path / "mine.paint.png").is_file()
+    assert (tmp_path / "mine.paint.png").is_file()  # planted, the window's save without the layer: missing
     app.load_preset("overcast")
-    assert painter.layer is None
+    assert painter.layer is None  # planted, no layer loaded with the preset: the old painting stays
     app.load_preset(path)
     np.testing.assert_array_equal(painter.layer, layer)
     app.step()
@@ -209,6 +212,6 @@ def test_a_preset_saved_from_the_window_brings_its_painting_back(make_app, butto
     # Cleared and saved over it: the old painting goes, and the preset loads back unpainted.
     painter.set_layer(None)
     app.save_preset(path, "clean", overwrite=True)
-    assert not (tmp_path / "mine.paint.png").exists()
+    assert not (tmp_path / "mine.paint.png").exists()  # planted, the old file kept: it exists
     app.load_preset(path)
     assert painter.layer is None
