@@ -27,16 +27,23 @@ TIME_RANGE = (0.0, 1e6)
 TIMEOUT_RANGE = (0.1, 1e6)
 
 
-def parse_seconds(flag: str, text: str, bounds: tuple[float, float]) -> float:
-    """A float flag's value in seconds; NaN, infinities and values outside ``bounds`` are refused."""
+def parse_bounded(flag: str, text: str, bounds: tuple[float, float], convert=float, unit: str = ""):
+    """A number flag's value (``convert``: float or int); anything else, NaN, infinities and values
+    outside ``bounds`` are refused in one line naming the flag."""
+    what = f"a number of {unit}" if unit else ("an integer" if convert is int else "a number")
     try:
-        value = float(text)
+        value = convert(text)
     except ValueError:
-        raise PlaygroundError(f"{flag} {schema.clip(text)}: expected a number of seconds") from None
+        raise PlaygroundError(f"{flag} {schema.clip(text)}: expected {what}") from None
     lo, hi = bounds
     if not lo <= value <= hi:  # false for NaN too
-        raise PlaygroundError(f"{flag} {schema.clip(text)}: expected {lo:g} to {hi:g} seconds")
+        raise PlaygroundError(f"{flag} {schema.clip(text)}: expected {lo:g} to {hi:g}" + (f" {unit}" if unit else ""))
     return value
+
+
+def parse_seconds(flag: str, text: str, bounds: tuple[float, float]) -> float:
+    """A float flag's value in seconds."""
+    return parse_bounded(flag, text, bounds, float, "seconds")
 
 
 #: the range of --spp, path-traced samples per pixel
@@ -44,15 +51,8 @@ SPP_RANGE = (1, 100000)
 
 
 def parse_count(flag: str, text: str, bounds: tuple[int, int]) -> int:
-    """An integer flag's value; anything else, or a value outside ``bounds``, is refused."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise PlaygroundError(f"{flag} {schema.clip(text)}: expected an integer") from None
-    lo, hi = bounds
-    if not lo <= value <= hi:
-        raise PlaygroundError(f"{flag} {value}: expected {lo} to {hi}")
-    return value
+    """An integer flag's value."""
+    return parse_bounded(flag, text, bounds, int)
 
 
 def values_from_args(args: argparse.Namespace) -> dict:

@@ -26,7 +26,7 @@ from typing import Any, Iterator, Mapping, Sequence
 from . import schema
 from .clip import STDOUT, VIDEO_SUFFIXES, open_sink
 from .errors import PlaygroundError
-from .options import TIME_RANGE, parse_seconds, parse_size, values_from_args
+from .options import TIME_RANGE, parse_bounded, parse_seconds, parse_size, values_from_args
 
 #: the frames per second --fps takes
 FPS_RANGE = (0.001, 1000.0)
@@ -51,14 +51,7 @@ def parse_frames(text: str) -> range:
 
 
 def parse_fps(text: str) -> float:
-    try:
-        fps = float(text)
-    except ValueError:
-        raise PlaygroundError(f"--fps {schema.clip(text)}: expected a number of frames per second") from None
-    lo, hi = FPS_RANGE
-    if not lo <= fps <= hi:  # false for NaN too
-        raise PlaygroundError(f"--fps {schema.clip(text)}: expected {lo:g} to {hi:g} frames per second")
-    return fps
+    return parse_bounded("--fps", text, FPS_RANGE, float, "frames per second")
 
 
 @dataclass(frozen=True)

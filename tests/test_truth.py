@@ -14,6 +14,7 @@ from playground.pipeline import Renderer
 from playground.probe import context, evaluate
 from playground.truth import Fixture, coverage_majorant
 
+from march_reference import camera_rays
 from render_helpers import fast_values
 
 #: A slab 20 km wide (the camera sees only its middle), its top at y = H.
@@ -49,17 +50,7 @@ def trace_slab(tracer, values, thickness, rho=1.0, size=(16, 16), spp=64):
 
 def view_directions(values, size):
     """The pinhole camera's unit ray through each pixel's centre, (h, w, 3), top row first."""
-    w, h = size
-    pos, target = np.array(values["camera_position"]), np.array(values["camera_target"])
-    forward = (target - pos) / np.linalg.norm(target - pos)
-    right = np.cross(forward, [0.0, 1.0, 0.0])
-    right /= np.linalg.norm(right)
-    up = np.cross(right, forward)
-    half = math.tan(math.radians(values["fov"]) / 2)
-    x = ((np.arange(w) + 0.5) / w * 2 - 1) * w / h * half
-    y = ((np.arange(h) + 0.5) / h * 2 - 1) * half
-    d = forward + x[None, :, None] * right + y[::-1, None, None] * up
-    return d / np.linalg.norm(d, axis=-1, keepdims=True)
+    return camera_rays(values, size)[::-1]
 
 
 def sun_direction(values):
