@@ -98,7 +98,13 @@ def build_parser() -> argparse.ArgumentParser:
     _add_scene_options(compare)
     compare.add_argument("--size", default="160x90", help="render size WxH (default 160x90)")
     compare.add_argument("--spp", default="16", help="the truth's samples per pixel, 1 to 100000 (default 16)")
-    compare.add_argument("--json", metavar="FILE", help="write the rows (term, rmse, bias, worst_block) as JSON")
+    compare.add_argument("--march", default="converged", choices=("converged", "as-set"),
+                         help="the real-time side's march: converged (default: every step step_size, 32 light steps, "
+                              "nothing skipped) or as-set (the preset's own, its discretisation included)")
+    compare.add_argument("--json", metavar="FILE", help="write the rows (term, rmse, bias, worst_block, noise) as JSON")
+    compare.add_argument("--truth-cache", default="out/truth", metavar="DIR",
+                         help="folder where the truth of each view is kept as .npz and read back (default out/truth; "
+                              "'' traces every time)")
     compare.add_argument("--out-dir", default="out/compare", help="folder for the side-by-side and difference PNGs "
                                                                   "(default out/compare)")
 

@@ -27,7 +27,7 @@ if TYPE_CHECKING:  # pragma: no cover
 #: Weather-map texels per side of one majorant cell.
 MAJORANT_CELL_TEXELS = 8
 #: Parameters the tracer does not read (the present pass's, the real-time march's host settings).
-_NOT_TRACED = ("exposure", "tone_mapping", "upsample_filter", "view", "render_scale", "taa_frames")
+NOT_TRACED = ("exposure", "tone_mapping", "upsample_filter", "view", "render_scale", "taa_frames")
 
 
 @dataclass(frozen=True)
@@ -112,7 +112,7 @@ class TruthPass(Pass):
         self.samples = 0
 
     def _key_of(self, renderer: "Renderer", frame) -> tuple:
-        values = tuple((k, _hashable(v)) for k, v in sorted(frame.values.items()) if k not in _NOT_TRACED)
+        values = tuple((k, _hashable(v)) for k, v in sorted(frame.values.items()) if k not in NOT_TRACED)
         fixture = self.fixture.key() if self.fixture is not None else None
         return (values, tuple(frame.size), frame.uniforms["u_time"], frame.versions.get("weather_map"),
                 fixture, self.seed)
