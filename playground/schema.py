@@ -362,6 +362,11 @@ PARAMS: tuple[Param, ...] = (
     _p("truth_max_scattering", "int", 0, "truth",
        "Most scattering events of a path-traced path (1: single scattering; 0: every order, ended by Russian roulette).",
        0, 1000, requires={"render_mode": ("path-traced",)}),
+    _p("truth_forward_cone", "float", 0.0, "truth",
+       "Scattering within this angle of forward counts as no scattering when paths scatter more than once "
+       "(truth_max_scattering other than 1): the phase's narrow forward peak, which otherwise needs thousands of "
+       "samples, becomes a lower extinction (0: the exact phase).", 0.0, 20.0, unit="deg",
+       requires={"render_mode": ("path-traced",)}),
     _p("truth_max_iterations", "int", 16384, "truth",
        "Most free-path and shadow-ray steps of one path in one frame (a path cut there is counted; llvmpipe stops "
        "any shader at 65535 loop iterations).", 256, 60000, requires={"render_mode": ("path-traced",)}),

@@ -71,3 +71,36 @@ def test_render_truth_writes_linear_radiance_npy(tmp_path):
     assert a.shape == (9, 16, 3) and a.dtype == np.float32
     assert np.isfinite(a).all() and a.max() > 1.0  # linear: the sun's disc and sky exceed 1 untouched
     assert cli.main(["render", "--spp", "0", "--out", str(out)]) == 2
+
+
+def test_truth_noise_is_half_the_rmse_of_its_two_halves():
+    rng = np.random.default_rng(2)
+    h0 = rng.uniform(0.5, 1.5, (32, 32, 3)).astype(np.float32)
+    h1 = h0 * rng.uniform(0.8, 1.2, (32, 32, 1)).astype(np.float32)
+    truth = 0.5 * (h0 + h1)
+    cloud = np.ones((2, 2), bool)
+    row = errors("t", truth, truth, cloud, (h0, h1))
+    # Independent: the block means by loops; the mean of two halves has half their difference's
+    # spread. Without the factor 1/2 (the nearest wrong code) the noise doubles.
+    y0, y1, yt = luminance(h0), luminance(h1), luminance(truth)
+    d = [y0[i:i + BLOCK, j:j + BLOCK].mean() - y1[i:i + BLOCK, j:j + BLOCK].mean() for i in (0, 16) for j in (0, 16)]
+    m = np.mean([yt[i:i + BLOCK, j:j + BLOCK].mean() for i in (0, 16) for j in (0, 16)])
+    assert row.noise == pytest.approx(0.5 * np.sqrt(np.mean(np.square(d))) / m, rel=1e-5)
+    assert row.rmse == 0.0
+
+
+def test_converged_march_changes_only_the_march():
+    from playground import schema
+    from playground.compare import CONVERGED_MARCH, march_values
+    from playground.errors import PlaygroundError
+
+    values = schema.defaults()
+    converged = march_values(values, "converged")
+    changed = {k for k in values if converged[k] != values[k]}
+    assert changed <= {p.name for p in schema.PARAMS if p.group == "march"}
+    assert converged["step_growth"] == 0.0 and converged["light_steps"] == 32
+    assert march_values(values, "as-set") == values
+    schema.check(converged, "converged")  # every override within the schema's bounds
+    with pytest.raises(PlaygroundError, match="--march"):
+        march_values(values, "fast")
+    assert set(CONVERGED_MARCH) <= set(values)

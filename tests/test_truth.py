@@ -166,3 +166,37 @@ def test_chunk_majorant_bounds_the_density_along_its_chunk():
     finally:
         tex.release()
         noise.release()
+
+
+def test_forward_peak_shares_against_quadrature():
+    """The phase's and the proposal's share within the forward cone, against scipy's quadrature of
+    the phase written out here (J&dE at 10 um: HG(g_HG) and Draine(g_D, alpha) mixed by w)."""
+    import math
+
+    from scipy.integrate import quad
+
+    from playground import schema
+    from playground.truth import forward_peak
+
+    values = {**schema.defaults(), "phase_function": "jendersie-deon", "droplet_diameter": 10.0}
+    d = 10.0
+    g_hg = math.exp(-0.0990567 / (d - 1.67154))
+    g_d = math.exp(-2.20679 / (d + 3.91029) - 0.428934)
+    alpha = math.exp(3.62489 - 8.29288 / (d + 5.52825))
+    w = math.exp(-0.599085 / (d - 0.641583) - 0.665888)
+
+    def hg(mu, g):
+        return (1 - g * g) / (4 * math.pi * (1 + g * g - 2 * g * mu) ** 1.5)
+
+    def phase(mu):
+        return (1 - w) * hg(mu, g_hg) + w * hg(mu, g_d) * (1 + alpha * mu * mu) / (1 + alpha * (1 + 2 * g_d * g_d) / 3)
+
+    cone = math.radians(4.0)
+    f_ref = quad(lambda t: 2 * math.pi * phase(math.cos(t)) * math.sin(t), 0.0, cone, points=[0.002, 0.02], limit=200)[0]
+    q_ref = sum(wt * quad(lambda t: 2 * math.pi * hg(math.cos(t), g) * math.sin(t), 0.0, cone,
+                          points=[0.002, 0.02], limit=200)[0] for wt, g in ((1 - w, g_hg), (w, g_d)))
+    f, q = forward_peak(values, 4.0)
+    # HG's cumulative distribution with 1/(1+g) for 1/(1-g) (the nearest wrong code, the one first
+    # written) gives q = 0.562 against 0.438: far outside the bound.
+    assert f == pytest.approx(f_ref, rel=1e-4) and q == pytest.approx(q_ref, rel=1e-4)
+    assert forward_peak(values, 0.0) == (0.0, 0.0)

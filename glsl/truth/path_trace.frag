@@ -103,8 +103,9 @@ void main() {
     uint rng = randomSeed(pixel, u_truthSample + 7919 * u_truthSeed);
     vec2 uv = (vec2(pixel) + vec2(random01(rng), random01(rng))) / u_resolution;  // a box filter over the pixel
     vec3 sunDir = sunDirection();
-    float sigmaT = u_sigmaS + u_sigmaA;
-    float albedo = sigmaT > 0.0 ? u_sigmaS / sigmaT : 0.0;
+    // Without the forward peak (phase_sampling.glsl), the light it scatters counts as unscattered.
+    float sigmaT = u_sigmaS * (1.0 - u_truthForwardShare) + u_sigmaA;
+    float albedo = sigmaT > 0.0 ? u_sigmaS * (1.0 - u_truthForwardShare) / sigmaT : 0.0;
     int maxEvents = u_truthMaxScattering > 0 ? u_truthMaxScattering : 1 << 30;
 
     Track path = newTrack(u_cameraPosition, cameraRay(uv), u_maxDistance);
@@ -127,11 +128,11 @@ void main() {
                                 SHADOW_ROULETTE, rng);
             if (r != -1 && sunT > 0.0) continue;
             vec3 p = shadow.o;
-            radiance += beta * sunT * cloudPhase(dot(path.d, sunDir), 1.0) * sunlightAt(light, layerFraction(p));
+            radiance += beta * sunT * scatteringPhase(dot(path.d, sunDir)) * sunlightAt(light, layerFraction(p));
             shadowing = false;
             // The path's next direction from the phase function.
             float w;
-            vec3 d = samplePhase(path.d, vec3(random01(rng), random01(rng), random01(rng)), w);
+            vec3 d = samplePhase(path.d, rng, w);
             beta = roulette(beta * w, PATH_ROULETTE, rng);
             last = events >= maxEvents;
             path = newTrack(p, d, FAR);

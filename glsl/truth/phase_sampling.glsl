@@ -12,6 +12,7 @@
 
 #include "params.glsl"
 #include "../lighting/cloud_phase.glsl"
+#include "random.glsl"
 
 // (g1, g2, weight of lobe 2) of the proposal for PHASE_FUNCTION.
 vec3 phaseProposal() {
@@ -42,11 +43,41 @@ vec3 directionAround(vec3 d, float cosTheta, float u) {
     return normalize(d * cosTheta + (t * cos(phi) + b * sin(phi)) * sinTheta);
 }
 
+// The forward peak taken out (truth_forward_cone): scattering within the cone of forward counts as
+// no scattering, so the phase that scatters is the rest, p~ = p [cos < cos_c] / (1 - f), and the
+// medium's extinction loses sigma_s f (path_trace.frag). Without the peak the sun's next-event
+// estimate meets no narrow spike of the phase; with it, thousands of samples per pixel are
+// needed (J&dE's forward lobe, g = 0.988). f and the proposal's share q come from the host.
+// Reference: W. J. Wiscombe, "The delta-M method", J. Atmos. Sci. 34, 1977 (the truncated peak).
+uniform float u_truthForwardCos;     // cos of the cone's angle (2: no cone)
+uniform float u_truthForwardShare;   // f, the phase's share in the cone
+uniform float u_truthProposalShare;  // q, the proposal's share in the cone
+
+const int FORWARD_TRIES = 16;
+
+float scatteringPhase(float cosTheta) {
+    return cosTheta > u_truthForwardCos ? 0.0 : cloudPhase(cosTheta, 1.0) / (1.0 - u_truthForwardShare);
+}
+
 // A new direction for a path going along d; w becomes cloudPhase / pdf (1 for an exact proposal).
-vec3 samplePhase(vec3 d, vec3 u, out float w) {
+vec3 samplePhaseOnce(vec3 d, vec3 u, out float w) {
     vec3 q = phaseProposal();
     float cosTheta = sampleHenyeyGreensteinCos(u.x < q.z ? q.y : q.x, u.y);
     float pdf = mix(phaseHenyeyGreenstein(cosTheta, q.x), phaseHenyeyGreenstein(cosTheta, q.y), q.z);
     w = cloudPhase(cosTheta, 1.0) / pdf;
     return directionAround(d, cosTheta, u.z);
+}
+
+// A direction from p~: the proposal's draws outside the cone (pdf / (1 - q) there), weighted
+// p~ / that. After FORWARD_TRIES draws in the cone (probability q^16) the path ends.
+vec3 samplePhase(vec3 d, inout uint rng, out float w) {
+    for (int k = 0; k < FORWARD_TRIES; ++k) {
+        vec3 n = samplePhaseOnce(d, vec3(random01(rng), random01(rng), random01(rng)), w);
+        if (dot(n, d) <= u_truthForwardCos) {
+            w *= (1.0 - u_truthProposalShare) / (1.0 - u_truthForwardShare);
+            return n;
+        }
+    }
+    w = 0.0;
+    return d;
 }
