@@ -159,7 +159,19 @@ class RungResult:
         }
 
 
-def _time_frame(renderer, values: Mapping[str, Any], size: tuple[int, int], frame: int) -> tuple[float, float]:
+#: The terms added to the talk's model, at their neutral values: the talk's plain model
+#: (scripts/term-cost prices the terms against it).
+PLAIN_MODEL = {
+    "coverage_shape": 0.0,
+    "anvil_bias": 0.0,
+    "detail_billow_height": 0.0,
+    "curl_strength": 0.0,
+    "powder": 0.0,
+    "lod": False,
+}
+
+
+def time_frame(renderer, values: Mapping[str, Any], size: tuple[int, int], frame: int) -> tuple[float, float]:
     """One frame: (wall-clock ms from one glFinish to the next, the passes' timer queries in ms)."""
     ctx = renderer.ctx
     ctx.finish()
@@ -195,7 +207,7 @@ def run_ladder(ctx, values: Mapping[str, Any], size: tuple[int, int], frames: in
     timed: list[list[tuple[float, float]]] = [[] for _ in rungs]
 
     def one(i: int) -> tuple[float, float]:
-        result = _time_frame(renderer, rungs[i][1], size, counts[i])
+        result = time_frame(renderer, rungs[i][1], size, counts[i])
         counts[i] += 1
         tick(rungs[i][0].name)
         return result

@@ -11,8 +11,8 @@
 // samples (SKIP_EMPTY: the cheap density first, an upper bound of the full one; the
 // detail noise and the lighting only where it exceeds u_skipDensity; long steps of
 // u_emptyStepFactor primary steps through empty space and a step back on entering
-// cloud); a variable step size (u_stepGrowth), capped inside cloud by the optical
-// depth of a step (render/march.glsl's primaryStep); the light march's step count
+// cloud); a variable step size (u_stepGrowth), capped inside far cloud by the optical
+// depth of a step (render/march.glsl's primaryStep, with LOD); the light march's step count
 // (u_lightSteps). With SKIP_EMPTY off the march is the ladder's reference: every
 // noise, the light march and the lighting at every step.
 //
@@ -150,7 +150,7 @@ void main() {
         // Primary steps with the detail noise and the lighting, until a run of empty samples.
         int emptyRun = 0;
         while (steps < budget && t < segment.y && emptyRun < EMPTY_RUN_TO_LONG_STEPS && !done) {
-            float dt = min(primaryStep(t, bound), segment.y - t);
+            float dt = min(primaryStep(t, bound, stepsCapped(t)), segment.y - t);
             steps += dt / u_stepSize;
             float ts = t + along * dt;
             vec3 p = ro + rd * ts;

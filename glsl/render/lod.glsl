@@ -24,12 +24,16 @@
 //: Fewest light steps far away.
 const int LOD_MIN_LIGHT_STEPS = 2;
 
+//: The detail level (log2 of the footprint in detail voxels) from which primary steps into
+//: cloud are capped by their optical depth (render/march.glsl's primaryStep).
+const float CAPPED_STEP_LEVEL = 1.0;
+
 // Width of one pixel of the clouds pass at distance 1, in radians.
 float pixelAngle() {
     return 2.0 * tan(radians(u_fov) * 0.5) * u_renderScale / u_resolution.y;
 }
 
-// The levels of a sample at distance t whose step is dt long.
+// The levels of a sample at distance t.
 NoiseLod noiseLod(float t) {
 #if LOD
     float w = pixelAngle() * t;
@@ -49,5 +53,18 @@ int lightStepsAt(NoiseLod lod) {
     return max(min(LOD_MIN_LIGHT_STEPS, u_lightSteps), int(round(float(u_lightSteps) / (1.0 + lod.base))));
 #else
     return u_lightSteps;
+#endif
+}
+
+// Whether the primary steps starting at distance t are capped by their optical depth: only
+// where a pixel spans several detail voxels. There a long step's one sample, opaque in cloud
+// and clear in a gap, differs from its neighbour's below the size of a pixel: grain. Nearer,
+// the same differences span pixels and are the clouds' edges, which capping only blurs (and
+// pays for: a cap from 4 km, where the steps start to grow, cost 15 % of the default frame).
+bool stepsCapped(float t) {
+#if LOD
+    return noiseLod(t).detail >= CAPPED_STEP_LEVEL;
+#else
+    return false;
 #endif
 }

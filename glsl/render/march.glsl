@@ -2,8 +2,9 @@
 // cheap part and the detail, and the reference's density and light march.
 //
 //   variable step:   dt(t) = max(step_size, step_growth * t)
-//   in cloud:        dt    = min(dt(t), max(step_size, MAX_STEP_OPTICAL_DEPTH / (sigma_t rho_max)))
-//                    (rho_max: the last sample's cheap density bound)
+//   in cloud, far:   dt    = min(dt(t), max(step_size, MAX_STEP_OPTICAL_DEPTH / (sigma_t rho_max)))
+//                    (rho_max: the last sample's cheap density bound; far: where LOD reads the
+//                    detail at level CAPPED_STEP_LEVEL or coarser, render/lod.glsl's stepsCapped)
 //   base:            base = saturate(N_base - (1 - dp))              (no detail noise)
 //   full density:    rho  = saturate(remap(base, e * detail, 1, 0, 1)) * multiplier
 //   cheap density:   rho_max = saturate(remap(base, e * detail_min, 1, 0, 1)) * multiplier
@@ -29,7 +30,7 @@ float stepLength(float t) {
     return max(u_stepSize, u_stepGrowth * t);
 }
 
-// Most optical depth one primary step may span at the density of the sample before it.
+// Most optical depth one far primary step may span at the density of the sample before it.
 // A far step of the variable step size (1.2 km at 40 km) at cloud density spans an optical
 // depth of tens: its one jittered sample then makes the pixel opaque when it lands in cloud
 // and clear when it lands in a gap, and neighbouring pixels, sampling at other offsets,
@@ -38,10 +39,12 @@ float stepLength(float t) {
 const float MAX_STEP_OPTICAL_DEPTH = 0.5;
 
 // The primary step at distance t after a sample whose cheap density bound was `bound`:
-// stepLength(t), shortened to MAX_STEP_OPTICAL_DEPTH at that density but never below step_size.
-float primaryStep(float t, float bound) {
+// stepLength(t), and where `capped`, shortened to MAX_STEP_OPTICAL_DEPTH at that density but
+// never below step_size.
+float primaryStep(float t, float bound, bool capped) {
     float sigmaT = u_sigmaS + u_sigmaA;
-    return min(stepLength(t), max(u_stepSize, MAX_STEP_OPTICAL_DEPTH / max(sigmaT * bound, 1e-9)));
+    float cap = capped ? max(u_stepSize, MAX_STEP_OPTICAL_DEPTH / max(sigmaT * bound, 1e-9)) : stepLength(t);
+    return min(stepLength(t), cap);
 }
 
 // The cheap density at p, given its dimensional profile dp: the base shape only.
