@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from playground import bench, schema
-from playground.bench import rmse
+from playground.bench import PLAIN_MODEL, rmse
 from playground.noise import NoiseTextures, bake_arrays, detail_mean, detail_minimum
 from playground.pipeline import Renderer, render_size
 from playground.probe import context, evaluate
@@ -163,10 +163,12 @@ def test_the_variable_step_grows_with_distance(model):
 
 #: Short fixed steps and no temporal window, so that only the rung under test differs; the talk's
 #: lighting (no atmosphere, no cloud shadows), so that the bounds measure the clouds alone; full detail
-#: at every distance (lod off), as the reference reads it.
+#: at every distance (lod off), as the reference reads it; the talk's model (bench.PLAIN_MODEL: the
+#: added terms neutral), on which the bounds were measured (with the default domes and billows the
+#: skip at 0.05 moves the image by 0.0031 RMSE: the billowed detail leaves more thin cloud to skip).
 PLAIN = dict(step_size=60.0, max_steps=2000, max_distance=30000.0, taa_frames=1, blue_noise=False,
              step_growth=0.0, early_exit_transmittance=0.0, skip_empty=False, skip_density=0.0,
-             light_detail_steps=32, atmosphere=False, cloud_shadows=False, lod=False)
+             light_detail_steps=32, atmosphere=False, cloud_shadows=False, **PLAIN_MODEL)
 
 
 def change(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:

@@ -36,7 +36,7 @@ float stepLength(float t) {
 // and clear when it lands in a gap, and neighbouring pixels, sampling at other offsets,
 // sparkle (the grain of the horizon band; measured by scripts/horizon-sparkle). Capped,
 // a step into cloud is short enough that its sample stands for the step.
-const float MAX_STEP_OPTICAL_DEPTH = 0.5;
+const float MAX_STEP_OPTICAL_DEPTH = 1.0;
 
 // The primary step at distance t after a sample whose cheap density bound was `bound`:
 // stepLength(t), and where `capped`, shortened to MAX_STEP_OPTICAL_DEPTH at that density but
