@@ -71,7 +71,9 @@ def test_run_ladder_measures_every_rung_against_the_reference():
     # bound is about 3 dB below. With early exit at ten times its threshold, early-exit and
     # skip-low-density fall to 36.6 dB.
     # With the level of detail (rung 6): 56.9, 56.7, 35.0, 35.0, 33.0, 29.8 and 28.4 dB.
-    bounds = {"early-exit": 55.0, "skip-low-density": 55.0, "temporal-aa": 30.0, "variable-step": 30.0,
+    # With the default domes and billows: 56.7, 53.2, 37.9, 37.9, 37.3, 31.1 and 29.2 dB (the billowed
+    # detail leaves more cloud under skip_density, which skip-low-density leaves out).
+    bounds = {"early-exit": 55.0, "skip-low-density": 50.0, "temporal-aa": 30.0, "variable-step": 30.0,
               "level-of-detail": 30.0, "half-resolution": 25.5, "quarter-resolution": 25.0}
     assert {r.rung.name: r.psnr_db > bounds[r.rung.name] for r in results[1:]} == dict.fromkeys(bounds, True), \
         {r.rung.name: round(r.psnr_db, 1) for r in results[1:]}

@@ -68,9 +68,10 @@ def test_frames_0_30_write_30_frames_that_the_wind_moves(tmp_path, capsys):
     assert names == [f"f_{i:04d}.png" for i in range(30)]
     assert all(f.shape == (18, 32, 3) for f in frames)
     # The default wind (15 m/s, 0.5 m a frame) changes every pair of consecutive frames: measured
-    # 46 to 72 of the 576 pixels change; a time that does not advance with the frame number: 0.
+    # 46 to 72 of the 576 pixels change (9 to 24 with the default domes and billows, smaller and
+    # softer clouds); a time that does not advance with the frame number: 0.
     changed = [int((a != b).any(axis=2).sum()) for a, b in zip(frames, frames[1:])]
-    assert min(changed) >= 10, changed
+    assert min(changed) >= 5, changed
     # ... and the drift adds up: frame 29 is farther from frame 0 than frame 1 is (mean |difference|
     # measured 0.71 against 0.054 levels; every frame at one time: 0 and 0).
     far = np.abs(frames[29].astype(int) - frames[0]).mean()

@@ -3,6 +3,8 @@
 import numpy as np
 import pytest
 
+from playground.bench import PLAIN_MODEL
+
 from playground import presets, schema
 from playground.noise import NoiseTextures
 from playground.probe import context, evaluate
@@ -39,8 +41,10 @@ def test_each_view_renders(view):
 #: reference branch), one sample at each pixel's and each step's centre (no jitter), 8 km of
 #: ray in steps of 200 m that grow as 0.03 t beyond 6.7 km, and the early exit at T < 0.05; the atmosphere
 #: off (its light through the air is checked in tests/test_atmosphere.py and tests/test_environment.py).
+# The talk's lighting (a constant sun and a graded ambient colour) and its model (bench.PLAIN_MODEL):
+# with the default domes and billows one pixel of 576 is 4.2e-6 off in float32, 3x the bound.
 REFERENCE_FRAME = dict(blue_noise=False, taa_frames=1, skip_empty=False, max_distance=8000.0, step_size=200.0,
-                       atmosphere=False)  # the talk's lighting: a constant sun and a graded ambient colour
+                       atmosphere=False, **PLAIN_MODEL)
 REFERENCE_SIZE = (16, 9)
 
 
@@ -56,7 +60,7 @@ def reference_march():
         p = points.astype(np.float32)
         return evaluate("referenceDensity(vec3(x, y, z))", includes=["render/march.glsl"],
                         uniforms={**schema.uniforms(values), "u_time": 0.0}, textures=textures,
-                        x=p[:, 0], y=p[:, 1], z=p[:, 2]).astype(np.float64)
+                        defines=schema.defines(values), x=p[:, 0], y=p[:, 1], z=p[:, 2]).astype(np.float64)
 
     try:
         return values, march_reference.march(values, REFERENCE_SIZE, density)
