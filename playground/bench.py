@@ -18,7 +18,10 @@ section 4), in the talk's order, each rung adding one optimisation to the last:
 ``variable-step``
     steps that grow with distance (``step_growth``);
 ``half-resolution``, ``quarter-resolution``
-    the clouds pass at half or a quarter of each side (``render_scale``).
+    the clouds pass at half or a quarter of each side (``render_scale``);
+``temporal-upscaling``
+    past the talk's ladder: one pixel of every 4x4 block marched per frame, the others
+    reprojected from the history (``temporal_upscale``, playground/upscale.py).
 
 A rung turns on its parameters at the values of the preset (and ``--set``); the
 reference turns them all off. Every rung shares the preset's view, with
@@ -58,6 +61,7 @@ import numpy as np
 from . import schema
 from .errors import PlaygroundError
 from .files import atomic_write
+from .upscale import frames_to_converge
 
 #: The reference's step, the talk's 9 m.
 REFERENCE_STEP = 9.0
@@ -72,6 +76,7 @@ REFERENCE = {
     "step_growth": 0.0,
     "lod": False,
     "render_scale": "full",
+    "temporal_upscale": False,
 }
 
 
@@ -96,6 +101,7 @@ RUNGS: tuple[Rung, ...] = (
     Rung("level-of-detail", "noise levels, detail and light steps by the pixel's footprint", ("lod",)),
     Rung("half-resolution", "clouds pass at half of each side", sets={"render_scale": "half"}),
     Rung("quarter-resolution", "clouds pass at a quarter of each side", sets={"render_scale": "quarter"}),
+    Rung("temporal-upscaling", "one pixel of every 4x4 block per frame, the rest reprojected", sets={"temporal_upscale": True}),
 )
 RUNG_NAMES = tuple(r.name for r in RUNGS)
 
@@ -211,7 +217,7 @@ def run_ladder(ctx, values: Mapping[str, Any], size: tuple[int, int], frames: in
         results = []
         for i, (rung, rung_values) in enumerate(rungs):
             renderer.reset_history()
-            for _ in range(int(rung_values["taa_frames"])):
+            for _ in range(frames_to_converge(rung_values)):
                 one(i)
             wall_ms = statistics.median(w for w, _ in timed[i])
             query_ms = statistics.median(q for _, q in timed[i])
@@ -280,7 +286,7 @@ def run_bench(args) -> int:
         sys.stdout.flush()
 
         # Frames per rung: a warm-up of 1 to 3, the timed ones, and a window for the image.
-        total = sum(3 + frames + int(v["taa_frames"]) for _, v in ladder(values))
+        total = sum(3 + frames + frames_to_converge(v) for _, v in ladder(values))
         with tqdm(total=total, desc="bench", unit="frame", file=sys.stderr, leave=False) as bar:
             def progress(name: str) -> None:
                 bar.set_description(name)

@@ -17,6 +17,7 @@ import moderngl
 from .passes import CLOUD_MODEL_INPUTS, Pass, Size
 from .weather import SimulationPass
 from .truth import path_traced, truth_passes
+from .upscale import UPSCALE_BLOCK, UpscalePass, upscaling
 
 if TYPE_CHECKING:  # pragma: no cover
     from .pipeline import Renderer
@@ -67,6 +68,9 @@ class Frame:
 
 class CloudsPass(Pass):
     """The ray march, into this frame's slot of the temporal window (colour and depth)."""
+
+    def extra_defines(self, values: Mapping[str, Any], frame: Frame | None = None) -> dict[str, int]:
+        return {"TEMPORAL_UPSCALE": int(upscaling(values)), "UPSCALE_BLOCK": UPSCALE_BLOCK}
 
     def output(self, renderer: "Renderer", frame: Frame) -> moderngl.Framebuffer:
         return frame.slot.fbo
@@ -131,6 +135,14 @@ def _real_time(values: Mapping[str, Any]) -> bool:
     return not path_traced(values)
 
 
+def _resolved(values: Mapping[str, Any]) -> bool:
+    return _real_time(values) and not upscaling(values)
+
+
+def _upscaled(values: Mapping[str, Any]) -> bool:
+    return _real_time(values) and upscaling(values)
+
+
 def default_passes() -> list[Pass]:
     """The frame, in order: the atmosphere's look-up tables (cached), the cloud shadow map, the
     aerial-perspective volume, clouds and resolve (real-time) or truth and its mean (path-traced),
@@ -168,7 +180,11 @@ def default_passes() -> list[Pass]:
                            "u_skyAmbientLut": "sky_ambient_lut", "u_aerialPerspectiveLut": "aerial_perspective_lut"},
                    size=Size.RENDER, enabled=_real_time),
         ResolvePass("resolve", "render/resolve.frag", inputs={"u_depth": "depth"}, size=Size.RENDER,
-                    enabled=_real_time),
+                    enabled=_resolved),
+        # Or, with temporal upscaling (playground/upscale.py), the image from a sixteenth of the pixels
+        # and the reprojected history, in the resolve's place.
+        UpscalePass("upscale", "render/upscale.frag", inputs={"u_clouds": "clouds", "u_depth": "depth"},
+                    size=Size.RENDER, enabled=_upscaled),
         # Or the path-traced truth of the same clouds (playground/truth.py), in the resolve's place.
         *truth_passes(),
         PresentPass("present", "render/present.frag",

@@ -52,6 +52,7 @@ from .errors import PlaygroundError
 from .files import atomic_write
 from .noise import NoiseTextures
 from .frame import RENDER_SCALES, Frame, Slot as _Slot, default_passes
+from .upscale import block_pixel, clouds_size, frames_to_converge, jitter_index, upscaling
 from .passes import SAMPLERS as _SAMPLERS, Pass, ProgramStates, check_program, draw
 from .shaders import ProgramCache, ShaderError
 
@@ -84,6 +85,7 @@ uniform float u_detailMean;    // its mean (erodes the light march's cheap sampl
 uniform float u_detailMaximum; // its greatest value (bounds the inverted detail's erosion)
 uniform int u_detailFrequency; // Worley cells per tile of its first octave (detail_frequency)
 uniform vec2 u_shadowOrigin;   // the camera's ground point (x, z) snapped to the shadow map's texels [m]
+uniform vec2 u_upscalePixel;   // temporal upscaling: the pixel of each block this frame marches [render px]
 """
 
 
@@ -376,7 +378,7 @@ class Renderer:
         uniforms = tuple(_hashable(values[name]) for name in names)
         defines = tuple(_hashable(values[name]) for name in _CLOUDS_DEFINES)
         bake = tuple(_hashable(values[name]) for name in _BAKE)
-        return (names, uniforms, defines, bake, values["taa_frames"], tuple(size), tuple(rsize))
+        return (names, uniforms, defines, bake, values["taa_frames"], upscaling(values), tuple(size), tuple(rsize))
 
     def reset_history(self) -> None:
         """Forget the window's frames: the next frame is averaged alone."""
@@ -388,7 +390,7 @@ class Renderer:
     def _advance_window(self, values: Mapping[str, Any], frame: Frame, k: int) -> None:
         """Put this frame in slot k of the window, resetting the history where what it holds changed."""
         n = int(values["taa_frames"])
-        slots = self._window(n, frame.render_size)
+        slots = self._window(n, clouds_size(values, frame.render_size))
         camera = tuple(_hashable(values[name]) for name in _CAMERA)
         key = self._key(values, self.program("clouds", values), frame.size, frame.render_size)
         reproject = self.reprojection and n > 1
@@ -430,11 +432,13 @@ class Renderer:
         self._prepare_noise(values)
         scale = RENDER_SCALES[values["render_scale"]]
         n = int(values["taa_frames"])
-        k = int(frame) % n
-        offset = tuple(float(v) for v in pixel_offsets(n)[k])
+        k = int(frame) % n  # the slot of the window
+        jitter = jitter_index(values, frame)
+        offset = tuple(float(v) for v in pixel_offsets(n)[jitter])
         rsize = render_size(values, size)
         builtins = {"u_time": float(time), "u_frame": int(frame), "u_resolution": (float(width), float(height)),
-                    "u_renderScale": float(scale), "u_taaFrames": n, "u_taaIndex": k, "u_pixelJitter": offset,
+                    "u_renderScale": float(scale), "u_taaFrames": n, "u_taaIndex": jitter, "u_pixelJitter": offset,
+                    "u_upscalePixel": block_pixel(frame),
                     "u_detailMinimum": self._noise.detail_minimum, "u_detailMean": self._noise.detail_mean,
                     "u_detailMaximum": self._noise.detail_maximum, "u_detailFrequency": int(values["detail_frequency"]),
                     "u_shadowOrigin": shadow_origin(values)}
@@ -443,7 +447,7 @@ class Renderer:
         textures, versions = self._resources()
         state = Frame(values, tuple(size), rsize, {**schema.uniforms(values), **builtins}, output, textures, versions)
         self._advance_window(values, state, k)
-        self.jitter = (k, offset)
+        self.jitter = (jitter, offset)
 
         self.ctx.disable(moderngl.BLEND | moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ran: list[moderngl.Program] = []
@@ -550,8 +554,9 @@ class Renderer:
         time: float = 0.0,
         output: moderngl.Framebuffer | None = None,
     ) -> moderngl.Framebuffer:
-        """Render a whole window (frames 0..N-1 of ``taa_frames``): the converged image of a still view."""
-        for k in range(int(values["taa_frames"])):
+        """Render a whole window (frames 0..N-1 of ``taa_frames``, 16 times as many when upscaling): the
+        converged image of a still view."""
+        for k in range(frames_to_converge(values)):
             output = self.render(values, size, time=time, frame=k, output=output)
         return output
 
@@ -588,10 +593,12 @@ class Renderer:
         elif name == "depth":
             texture = self._depth
         else:
-            if name == "resolved":  # the window's mean, or the path tracer's
-                traced = self._last is not None and self._last.values["render_mode"] == "path-traced"
-                name = "truth_mean" if traced else "resolve"
-            texture = self._targets[name].texture
+            if name == "resolved":  # the window's mean, the upscaled image or the path tracer's mean
+                if self._last is None:
+                    raise PlaygroundError("no frame rendered yet")
+                texture = self._last.textures["resolve"]
+            else:
+                texture = self._targets[name].texture
         width, height = texture.size
         data = np.frombuffer(texture.read(), np.float32).reshape(height, width, texture.components)
         if texture.components < 4:

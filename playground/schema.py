@@ -380,6 +380,11 @@ PARAMS: tuple[Param, ...] = (
     _p("render_scale", "choice", "full", "output",
        "Resolution of the clouds pass: each side of the output, half or quarter of it (rounded up), upsampled to the output.",
        kind="host", choices=("full", "half", "quarter")),
+    _p("temporal_upscale", "bool", False, "output",
+       "Temporal upscaling (Nubis): each frame marches one render pixel of every 4x4 block, in an order that "
+       "covers the block in 16 frames, and the others are the history reprojected by the camera's motion and "
+       "clamped to the new samples around them (the window's N samples of a pixel then take 16 N frames).",
+       kind="host"),
     _p("upsample_filter", "choice", "edge-aware", "output",
        "How a reduced clouds pass is upsampled: bilinear, Catmull-Rom, or edge-aware (a joint bilateral on "
        "transmittance that keeps cloud edges sharpest).",

@@ -24,7 +24,8 @@ SETS = [f"{k}={v}" for k, v in QUICK.items()]
 
 def test_the_rungs_are_the_talks_in_its_order():
     assert bench.RUNG_NAMES == ("reference", "early-exit", "skip-low-density", "temporal-aa",
-                                "variable-step", "level-of-detail", "half-resolution", "quarter-resolution")
+                                "variable-step", "level-of-detail", "half-resolution", "quarter-resolution",
+                                "temporal-upscaling")
 
 
 def test_each_rung_turns_on_one_more_optimisation():
@@ -70,9 +71,11 @@ def test_run_ladder_measures_every_rung_against_the_reference():
     # clouds' edges against the darker physical sky; without it 57.6, 57.5, 43.1, 43.1, 36.8, 33.3); each
     # bound is about 3 dB below. With early exit at ten times its threshold, early-exit and
     # skip-low-density fall to 36.6 dB.
-    # With the level of detail (rung 6): 56.9, 56.7, 35.0, 35.0, 33.0, 29.8 and 28.4 dB.
+    # With the level of detail (rung 6): 56.9, 56.7, 35.0, 35.0, 33.0, 29.8 and 28.4 dB; temporal upscaling,
+    # converged (16 N frames), is the quarter rung's image: 28.4 dB.
     bounds = {"early-exit": 55.0, "skip-low-density": 55.0, "temporal-aa": 30.0, "variable-step": 30.0,
-              "level-of-detail": 30.0, "half-resolution": 25.5, "quarter-resolution": 25.0}
+              "level-of-detail": 30.0, "half-resolution": 25.5, "quarter-resolution": 25.0,
+              "temporal-upscaling": 25.0}
     assert {r.rung.name: r.psnr_db > bounds[r.rung.name] for r in results[1:]} == dict.fromkeys(bounds, True), \
         {r.rung.name: round(r.psnr_db, 1) for r in results[1:]}
     # The reference image is the plain reference march, rendered on its own.

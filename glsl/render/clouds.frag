@@ -102,7 +102,7 @@ vec3 inScatteredSource(vec3 p, float rho, float tauSun, float cosTheta, vec3 sun
 
 void main() {
     vec3 noise = jitterNoise();
-    vec2 uv = frameUv(gl_FragCoord.xy + pixelOffset(noise.xy));
+    vec2 uv = frameUv(renderPixel() + pixelOffset(noise.xy));
     o_depth = vec4(u_maxDistance, 0.0, 0.0, 0.0);
 #if VIEW == VIEW_COVERAGE
     o_cloud = vec4(vec3(coverageAt(mapPosition(uv))), 0.0);

@@ -17,11 +17,25 @@
 
 uniform sampler2D u_blueNoiseTexture;  // rgb = b1, b2, b3 in (0, 1), tiling, one texel per pixel
 
-// (b1, b2, b3) of this fragment, or 1/2 each without blue noise.
+#ifndef TEMPORAL_UPSCALE
+#define TEMPORAL_UPSCALE 0
+#endif
+
+// The centre of the render pixel this fragment marches: its own, or with temporal upscaling
+// (playground/upscale.py) this frame's pixel u_upscalePixel of the block the fragment stands for.
+vec2 renderPixel() {
+#if TEMPORAL_UPSCALE
+    return floor(gl_FragCoord.xy) * float(UPSCALE_BLOCK) + u_upscalePixel + 0.5;
+#else
+    return gl_FragCoord.xy;
+#endif
+}
+
+// (b1, b2, b3) of this fragment's render pixel, or 1/2 each without blue noise.
 vec3 jitterNoise() {
     if (!u_blueNoise) return vec3(0.5);
     ivec2 size = textureSize(u_blueNoiseTexture, 0);
-    return texelFetch(u_blueNoiseTexture, ivec2(gl_FragCoord.xy) % size, 0).rgb;
+    return texelFetch(u_blueNoiseTexture, ivec2(renderPixel()) % size, 0).rgb;
 }
 
 // The sample's offset from the pixel centre, in [-1/2, 1/2)^2 pixels.
@@ -35,6 +49,6 @@ float segmentFraction(float b3) {
 }
 
 // A point of the clouds target (in its pixels) as uv in [0, 1]^2 of the output frame.
-vec2 frameUv(vec2 renderPixel) {
-    return renderPixel * u_renderScale / u_resolution;
+vec2 frameUv(vec2 pixel) {
+    return pixel * u_renderScale / u_resolution;
 }
