@@ -24,7 +24,8 @@ SETS = [f"{k}={v}" for k, v in QUICK.items()]
 
 def test_the_rungs_are_the_talks_in_its_order():
     assert bench.RUNG_NAMES == ("reference", "early-exit", "skip-low-density", "temporal-aa",
-                                "variable-step", "level-of-detail", "half-resolution", "quarter-resolution")
+                                "variable-step", "level-of-detail", "half-resolution", "quarter-resolution",
+                                "temporal-upscaling")
 
 
 def test_each_rung_turns_on_one_more_optimisation():
@@ -73,8 +74,10 @@ def test_run_ladder_measures_every_rung_against_the_reference():
     # With the level of detail (rung 6): 56.9, 56.7, 35.0, 35.0, 33.0, 29.8 and 28.4 dB.
     # With the default domes and billows: 56.7, 53.2, 37.9, 37.9, 37.3, 31.1 and 29.2 dB (the billowed
     # detail leaves more cloud under skip_density, which skip-low-density leaves out).
+    # Temporal upscaling, converged (16 N frames), is the quarter rung's image.
     bounds = {"early-exit": 55.0, "skip-low-density": 50.0, "temporal-aa": 30.0, "variable-step": 30.0,
-              "level-of-detail": 30.0, "half-resolution": 25.5, "quarter-resolution": 25.0}
+              "level-of-detail": 30.0, "half-resolution": 25.5, "quarter-resolution": 25.0,
+              "temporal-upscaling": 25.0}
     assert {r.rung.name: r.psnr_db > bounds[r.rung.name] for r in results[1:]} == dict.fromkeys(bounds, True), \
         {r.rung.name: round(r.psnr_db, 1) for r in results[1:]}
     # The reference image is the plain reference march, rendered on its own.
