@@ -191,3 +191,22 @@ def test_forward_peak_shares_against_quadrature():
     # written) gives q = 0.562 against 0.438: far outside the bound.
     assert f == pytest.approx(f_ref, rel=1e-4) and q == pytest.approx(q_ref, rel=1e-4)
     assert forward_peak(values, 0.0) == (0.0, 0.0)
+
+
+def test_forward_cone_keeps_a_conservative_slab_under_a_uniform_sky_exact(tracer):
+    """A non-absorbing medium in a uniform radiance field leaves it uniform, whatever its phase:
+    in-scattered L = L_sky (1 - T), T = exp(-sigma_t tau / mu_v) of the exact medium. With the
+    forward peak truncated (delta-M) the light that only scattered within the cone is still
+    in-scattered light, not transmittance."""
+    values = slab_values(sigma_s=0.01, sigma_a=0.0, hg_g=0.9, light_sources="sky", truth_forward_cone=10.0,
+                         ambient_color=(0.5, 0.5, 0.5), ambient_strength=2.0)
+    thickness = 100.0  # tau = 1 straight down
+    got = trace_slab(tracer, values, thickness, spp=96)
+    mu_v = -view_directions(values, (16, 16))[..., 1]
+    t_exact = np.exp(-0.01 * thickness / mu_v)
+    want = 1.0 * (1.0 - t_exact)  # L_sky = 0.5 * 2
+    # 96 x 256 paths; f = 0.51 of HG 0.9 lies within 10 deg. Measured: in-scattered 1.0003 of the
+    # closed form, transmittance 0.9993; with the cone's light counted as transmittance (the
+    # nearest wrong code, as the tracer first did) 0.614 and 1.695.
+    assert got[..., 0].mean() == pytest.approx(want.mean(), rel=0.03)
+    assert got[..., 3].mean() == pytest.approx(t_exact.mean(), rel=0.03)

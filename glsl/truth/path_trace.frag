@@ -106,6 +106,9 @@ void main() {
     // Without the forward peak (phase_sampling.glsl), the light it scatters counts as unscattered.
     float sigmaT = u_sigmaS * (1.0 - u_truthForwardShare) + u_sigmaA;
     float albedo = sigmaT > 0.0 ? u_sigmaS * (1.0 - u_truthForwardShare) / sigmaT : 0.0;
+    // The peak's own collisions, sigma_s f: along the camera ray they decide whether light leaving
+    // the medium unturned was scattered (forward, within the cone) or never met the cloud.
+    float sigmaForward = u_sigmaS * u_truthForwardShare;
     int maxEvents = u_truthMaxScattering > 0 ? u_truthMaxScattering : 1 << 30;
 
     Track path = newTrack(u_cameraPosition, cameraRay(uv), u_maxDistance);
@@ -118,6 +121,7 @@ void main() {
     int events = 0;
     vec3 radiance = vec3(0.0);
     float primaryT = 0.0;
+    bool forwardScattered = false;  // the camera ray met the forward peak before any other event
     bool done = false;
     for (int i = 0; i < u_truthMaxIterations && !done; ++i) {
         if (shadowing) {
@@ -141,16 +145,23 @@ void main() {
         }
         int r = trackStep(path, rng);
         if (r == -1) {
-            if (events == 0) primaryT = 1.0;
+            // A camera ray that scattered only within the forward cone carries the sky from (almost)
+            // straight behind as in-scattered light, not as transmittance: with the exact phase
+            // those would be scattering events, so T stays exp(-sigma_t tau) of the exact medium.
+            if (events == 0 && !forwardScattered) primaryT = 1.0;
             else radiance += beta * skyLight(path.o + path.d * path.end, path.d);
             done = true;
         } else if (r == 1) {
             vec3 p = path.o + path.d * path.t;
-            float ratio = sigmaT * truthDensity(p) / path.mu;
+            float rho = truthDensity(p);
+            float ratio = sigmaT * rho / path.mu;
+            float u = random01(rng);
             if (last) {
                 beta *= max(1.0 - ratio, 0.0);  // past the last scattering allowed: ratio tracking to the sky
                 done = beta <= 0.0;
-            } else if (random01(rng) < ratio) {
+            } else if (u >= ratio) {
+                forwardScattered = forwardScattered || (events == 0 && u < ratio + sigmaForward * rho / path.mu);
+            } else {
                 events += 1;
                 beta *= albedo;
                 shadow = newTrack(p, sunDir, FAR);
