@@ -8,6 +8,7 @@
 ``playground bench``         the optimisation ladder, timed
 ``playground figures``       the talk's figures as PNG (the optional extra ``figures``)
 ``playground compare``       the real-time image against the path-traced truth, term by term
+``playground fit``           the octaves' a, b, c fitted to the truth; writes a preset
 ``playground presets``       the presets, one line each
 ``playground params``        every parameter of the schema
 ``playground shader --expand FILE``  a shader with its includes expanded
@@ -98,6 +99,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_scene_options(compare)
     compare.add_argument("--size", default="160x90", help="render size WxH (default 160x90)")
     compare.add_argument("--spp", default="16", help="the truth's samples per pixel, 1 to 100000 (default 16)")
+    compare.add_argument("--block", default="16", help="pixels per side of the blocks whose mean luminance is "
+                                                       "compared, 1 to 256 (default 16; 8 at 80x45 keeps 50 blocks)")
     compare.add_argument("--march", default="converged", choices=("converged", "as-set"),
                          help="the real-time side's march: converged (default: every step step_size, 32 light steps, "
                               "nothing skipped) or as-set (the preset's own, its discretisation included)")
@@ -107,6 +110,20 @@ def build_parser() -> argparse.ArgumentParser:
                               "'' traces every time)")
     compare.add_argument("--out-dir", default="out/compare", help="folder for the side-by-side and difference PNGs "
                                                                   "(default out/compare)")
+
+    fit = sub.add_parser("fit", help="fit the multiple-scattering octaves (ms_a, ms_b, ms_c) to the path-traced truth")
+    fit.add_argument("--preset", action="append", metavar="NAME|FILE",
+                     help=f"a view to fit over (repeatable; default: {presets.DEFAULT_PRESET})")
+    fit.add_argument("--set", action="append", nargs="+", metavar="NAME=VALUE", help="override parameters of every view")
+    fit.add_argument("--backend", default="egl", help="headless OpenGL backend: egl (default) or osmesa")
+    fit.add_argument("--size", default="80x45", help="render size WxH (default 80x45)")
+    fit.add_argument("--spp", default="512", help="the truth's samples per pixel (default 512)")
+    fit.add_argument("--block", default="8", help="pixels per side of the compared blocks (default 8)")
+    fit.add_argument("--trials", default="60", help="most real-time trials of the search (default 60)")
+    fit.add_argument("--truth-cache", default="out/truth", metavar="DIR",
+                     help="folder where the truth of each view is kept (default out/truth)")
+    fit.add_argument("--out", default="presets/fitted.toml", metavar="FILE",
+                     help="the preset written: the first view's with the fitted values (default presets/fitted.toml)")
 
     sub.add_parser("presets", help="list the presets")
     params = sub.add_parser("params", help="list every parameter")
@@ -212,6 +229,12 @@ def cmd_compare(args) -> int:
     from .compare import run_compare
 
     return run_compare(args)
+
+
+def cmd_fit(args) -> int:
+    from .fit import run_fit
+
+    return run_fit(args)
 
 
 def cmd_bench(args) -> int:

@@ -40,6 +40,8 @@ from .errors import PlaygroundError
 from .files import atomic_write
 
 BLOCK = 16
+#: --block's bounds (pixels per side of a block)
+BLOCK_RANGE = (1, 256)
 #: a block has cloud where its mean real-time transmittance is below this
 CLOUD_TRANSMITTANCE = 0.95
 LUMINANCE = np.array([0.2126, 0.7152, 0.0722], np.float32)
@@ -74,17 +76,18 @@ def luminance(rgb: np.ndarray) -> np.ndarray:
 
 
 def errors(term: str, real_time: np.ndarray, truth: np.ndarray, cloud: np.ndarray,
-           halves: tuple[np.ndarray, np.ndarray] | None = None) -> Row:
-    """The term's row from the two images' luminance and the blocks with cloud (a boolean grid);
-    ``halves``, two independent truths whose mean is ``truth``, give its noise."""
-    rt, tr = block_means(luminance(real_time))[cloud], block_means(luminance(truth))[cloud]
+           halves: tuple[np.ndarray, np.ndarray] | None = None, block: int = BLOCK) -> Row:
+    """The term's row from the two images' luminance and the blocks with cloud (a boolean grid
+    of ``block`` x ``block`` tiles); ``halves``, two independent truths whose mean is ``truth``,
+    give its noise."""
+    rt, tr = block_means(luminance(real_time), block)[cloud], block_means(luminance(truth), block)[cloud]
     if rt.size == 0:
         return Row(term, float("nan"), float("nan"), float("nan"))
     scale = max(float(tr.mean()), 1e-12)
     diff = rt - tr
     noise = float("nan")
     if halves is not None:
-        d = block_means(luminance(halves[0]))[cloud] - block_means(luminance(halves[1]))[cloud]
+        d = block_means(luminance(halves[0]), block)[cloud] - block_means(luminance(halves[1]), block)[cloud]
         noise = float(0.5 * np.sqrt(np.mean(d ** 2)) / scale)
     return Row(term, float(np.sqrt(np.mean(diff ** 2)) / scale), float(diff.mean() / scale),
                float(np.max(np.abs(diff) / np.maximum(tr, 1e-3 * scale))), noise)
@@ -172,24 +175,24 @@ def real_time_terms(renderer, values: Mapping[str, Any], size) -> dict[str, np.n
             "final": sun + sky, "alpha": single[..., 3]}
 
 
-def cloud_blocks(alpha: np.ndarray) -> np.ndarray:
+def cloud_blocks(alpha: np.ndarray, block: int = BLOCK) -> np.ndarray:
     """The blocks with cloud: the real-time transmittance's block mean below CLOUD_TRANSMITTANCE."""
-    return block_means(alpha) < CLOUD_TRANSMITTANCE
+    return block_means(alpha, block) < CLOUD_TRANSMITTANCE
 
 
-def rows(real_time: Mapping[str, np.ndarray], halves: Mapping[str, tuple]) -> list[Row]:
-    cloud = cloud_blocks(real_time["alpha"])
-    return [errors(term, real_time[term], 0.5 * (halves[term][0] + halves[term][1]), cloud, halves[term])
+def rows(real_time: Mapping[str, np.ndarray], halves: Mapping[str, tuple], block: int = BLOCK) -> list[Row]:
+    cloud = cloud_blocks(real_time["alpha"], block)
+    return [errors(term, real_time[term], 0.5 * (halves[term][0] + halves[term][1]), cloud, halves[term], block)
             for term in TERMS]
 
 
 def compare(renderer, values: Mapping[str, Any], size, spp: int, march: str = "converged",
-            cache_dir: Path | None = None) -> tuple[list[Row], dict]:
+            cache_dir: Path | None = None, block: int = BLOCK) -> tuple[list[Row], dict]:
     """The rows, and per term (real-time, truth) images, "alpha" and "cut"."""
     halves, cut = cached_truth_halves(renderer, values, size, spp, cache_dir)
     real_time = real_time_terms(renderer, march_values(values, march), size)
     images = {term: (real_time[term], 0.5 * (halves[term][0] + halves[term][1])) for term in TERMS}
-    return rows(real_time, halves), {**images, "alpha": real_time["alpha"], "cut": cut}
+    return rows(real_time, halves, block), {**images, "alpha": real_time["alpha"], "cut": cut}
 
 
 def _display(radiance: np.ndarray, scale: float) -> np.ndarray:
@@ -233,16 +236,18 @@ def run_compare(args) -> int:
 
     size = parse_size(args.size)
     spp = parse_count("--spp", args.spp, SPP_RANGE)
+    block = parse_count("--block", args.block, BLOCK_RANGE)
     values = values_from_args(args)
     name = presets.read(args.preset or presets.DEFAULT_PRESET).name
     out_dir = Path(args.out_dir)
     start = time.perf_counter()
     with headless_context(args.backend) as ctx:
         renderer = Renderer(ctx)
-        table, images = compare(renderer, values, size, spp, args.march, Path(args.truth_cache) if args.truth_cache else None)
+        table, images = compare(renderer, values, size, spp, args.march,
+                                Path(args.truth_cache) if args.truth_cache else None, block)
         renderer.release()
     print(format_table(name, table))
-    print(f"({size[0]}x{size[1]}, {args.march} march, {spp} spp, {images['cut']:.2%} of the truth's paths cut short, "
+    print(f"({size[0]}x{size[1]}, {block}x{block} blocks, {args.march} march, {spp} spp, {images['cut']:.2%} of the truth's paths cut short, "
           f"{time.perf_counter() - start:.0f} s)")
     save_pictures(images, out_dir, name)
     if args.json:
