@@ -1,4 +1,5 @@
-"""``playground fit``: the multiple-scattering octaves' a, b, c fitted to the path-traced truth.
+"""``playground fit``: the multiple-scattering octaves' a, b, c and the powder term fitted to the
+path-traced truth.
 
 The truth of each view is traced once (and kept in the truth cache, as ``playground compare``
 keeps it); the real-time terms that a, b, c do not touch (single scattering, the diffuse
@@ -28,8 +29,9 @@ import numpy as np
 from . import presets, schema
 from .compare import BLOCK, Row, _resolved, cached_truth_halves, format_table, march_values, real_time_terms, rows
 
-#: The parameters fitted: Wrenninge's octaves.
-FITTED = ("ms_a", "ms_b", "ms_c")
+#: The parameters fitted: Wrenninge's octaves, and Schneider's powder (it darkens the thin parts,
+#: where the octaves are too bright against the truth).
+FITTED = ("ms_a", "ms_b", "ms_c", "powder")
 
 
 @dataclass
