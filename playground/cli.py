@@ -121,6 +121,7 @@ def build_parser() -> argparse.ArgumentParser:
 def cmd_render(args) -> int:
     from .gl import headless_context
     from .pipeline import Renderer, save_png
+    from .truth import traces
 
     from .sequence import needs_frames, render_sequence
 
@@ -148,7 +149,7 @@ def cmd_render(args) -> int:
             path = save_png(renderer.read(), out)
         renderer.release()
     print(f"wrote {path} ({size[0]}x{size[1]}, view {values['view']}, {values['render_mode']}"
-          + (f", {spp} spp)" if values["render_mode"] == "path-traced" else ")"))
+          + (f", {spp} spp)" if traces(values) else ")"))
     return 0
 
 

@@ -38,11 +38,11 @@ import numpy as np
 from . import presets, schema
 from .errors import PlaygroundError
 from .files import atomic_write
+from .truth import LUMINANCE
 
 BLOCK = 16
 #: a block has cloud where its mean real-time transmittance is below this
 CLOUD_TRANSMITTANCE = 0.95
-LUMINANCE = np.array([0.2126, 0.7152, 0.0722], np.float32)
 TERMS = ("single", "sun", "ambient", "final")
 MARCHES = ("converged", "as-set")
 #: The real-time march without its discretisation: what the lighting model gives converged.
@@ -133,7 +133,7 @@ def truth_key(values: Mapping[str, Any], size, spp: int) -> str:
 
     from .truth import NOT_TRACED
 
-    traced = {k: v for k, v in sorted(values.items()) if k not in NOT_TRACED and k != "render_mode"}
+    traced = {k: v for k, v in sorted(values.items()) if k not in NOT_TRACED}
     text = json.dumps([traced, list(size), spp], sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 

@@ -16,7 +16,7 @@ import moderngl
 
 from .passes import CLOUD_MODEL_INPUTS, Pass, Size
 from .weather import SimulationPass
-from .truth import path_traced, truth_passes
+from .truth import LUMINANCE, path_traced, truth_passes
 
 if TYPE_CHECKING:  # pragma: no cover
     from .pipeline import Renderer
@@ -102,13 +102,19 @@ class ResolvePass(Pass):
 
 
 class PresentPass(Pass):
-    """Into the caller's output: the upsample, the sky, exposure, tone mapping, sRGB."""
+    """Into the caller's output: the upsample, the sky, exposure, tone mapping, sRGB; in the split and
+    difference views, the truth beside the real-time image (glsl/render/truth_display.glsl)."""
 
     def extra_defines(self, values: Mapping[str, Any], frame: Frame | None = None) -> dict[str, int]:
         upsample = not path_traced(values) and RENDER_SCALES[values["render_scale"]] > 1
         # A float output (--out FILE.npy) receives linear radiance: no exposure, tone mapping or sRGB.
         linear = frame is not None and frame.output.color_attachments[0].dtype == "f4"
-        return {"UPSAMPLE": int(upsample), "LINEAR_OUTPUT": int(linear)}
+        mode = values["render_mode"]
+        return {"UPSAMPLE": int(upsample), "LINEAR_OUTPUT": int(linear),
+                "SPLIT_VIEW": int(mode == "split"), "DIFFERENCE_VIEW": int(mode == "difference")}
+
+    def extra_uniforms(self, renderer: "Renderer", frame: Frame, first_unit: int) -> dict[str, Any]:
+        return {"u_luminanceWeights": tuple(float(w) for w in LUMINANCE)}
 
     def output(self, renderer: "Renderer", frame: Frame) -> moderngl.Framebuffer:
         return frame.output
@@ -133,8 +139,8 @@ def _real_time(values: Mapping[str, Any]) -> bool:
 
 def default_passes() -> list[Pass]:
     """The frame, in order: the atmosphere's look-up tables (cached), the cloud shadow map, the
-    aerial-perspective volume, clouds and resolve (real-time) or truth and its mean (path-traced),
-    present."""
+    aerial-perspective volume, clouds and resolve (real-time), truth and its mean (path-traced), or
+    both (split, difference), present."""
     noise = CLOUD_MODEL_INPUTS
     transmittance = {"u_transmittanceLut": "transmittance_lut"}
     scattering = {**transmittance, "u_multiScatteringLut": "multiscattering_lut"}
@@ -169,10 +175,11 @@ def default_passes() -> list[Pass]:
                    size=Size.RENDER, enabled=_real_time),
         ResolvePass("resolve", "render/resolve.frag", inputs={"u_depth": "depth"}, size=Size.RENDER,
                     enabled=_real_time),
-        # Or the path-traced truth of the same clouds (playground/truth.py), in the resolve's place.
+        # Or the path-traced truth of the same clouds (playground/truth.py): in the resolve's place, or
+        # beside it (render_mode split or difference: both branches in one frame, composed by present).
         *truth_passes(),
         PresentPass("present", "render/present.frag",
-                    inputs={"u_clouds": "resolve", **shadow, **transmittance,
+                    inputs={"u_clouds": "resolve", "u_truth": "truth_mean", **shadow, **transmittance,
                             "u_skyViewLut": "sky_view_lut", "u_skyAmbientLut": "sky_ambient_lut",
                             "u_aerialPerspectiveLut": "aerial_perspective_lut"},
                     size=Size.OUTPUT, dtype="f1"),

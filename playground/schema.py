@@ -28,6 +28,8 @@ from typing import Any, Iterable, Mapping
 
 from .errors import PlaygroundError
 
+#: The render modes that run the path tracer (playground/truth.py).
+TRACED_MODES = ("path-traced", "split", "difference")
 GROUPS = ("model", "weather", "noise", "medium", "lighting", "atmosphere", "environment", "phase", "march", "truth", "camera", "output")
 _VECTOR_SIZES = {"vec2": 2, "vec3": 3, "vec4": 4, "color": 3}
 
@@ -361,19 +363,25 @@ PARAMS: tuple[Param, ...] = (
     # -- Truth: the path-traced reference (README, 'Ground truth') ---------------------------------------
     _p("render_mode", "choice", "real-time", "truth",
        "real-time: the ray march; path-traced: the progressive path tracer of the same clouds (the truth), "
-       "refining one sample per pixel per frame while the view is still.", kind="host",
-       choices=("real-time", "path-traced")),
+       "refining one sample per pixel per frame while the view is still; split: both in one frame, the "
+       "real-time image on the left half and the truth on the right; difference: the truth's luminance minus "
+       "the real-time image's, signed, in a diverging colour scale (truth_difference_scale).", kind="host",
+       choices=("real-time", "path-traced", "split", "difference")),
+    _p("truth_difference_scale", "float", 0.25, "truth",
+       "The luminance difference (truth minus real-time, linear radiance) shown at full colour in the "
+       "difference view: red where the truth is brighter, blue where it is darker, black where they agree.",
+       1e-4, 10.0, log=True, requires={"render_mode": ("difference",)}),
     _p("truth_max_scattering", "int", 0, "truth",
        "Most scattering events of a path-traced path (1: single scattering; 0: every order, ended by Russian roulette).",
-       0, 1000, requires={"render_mode": ("path-traced",)}),
+       0, 1000, requires={"render_mode": TRACED_MODES}),
     _p("truth_forward_cone", "float", 0.0, "truth",
        "Scattering within this angle of forward counts as no scattering when paths scatter more than once "
        "(truth_max_scattering other than 1): the phase's narrow forward peak, which otherwise needs thousands of "
        "samples, becomes a lower extinction (0: the exact phase).", 0.0, 20.0, unit="deg",
-       requires={"render_mode": ("path-traced",)}),
+       requires={"render_mode": TRACED_MODES}),
     _p("truth_max_iterations", "int", 16384, "truth",
        "Most free-path and shadow-ray steps of one path in one frame (a path cut there is counted; llvmpipe stops "
-       "any shader at 65535 loop iterations).", 256, 60000, requires={"render_mode": ("path-traced",)}),
+       "any shader at 65535 loop iterations).", 256, 60000, requires={"render_mode": TRACED_MODES}),
     # -- Camera ----------------------------------------------------------------------------------
     _p("camera_position", "vec3", (-2500.0, 800.0, 0.0), "camera", "Camera position (y is altitude).", -200000.0, 200000.0, unit="m"),
     _p("camera_target", "vec3", (-2500.0, 4500.0, -15000.0), "camera", "Point the camera looks at.", -200000.0, 200000.0, unit="m"),

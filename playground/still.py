@@ -17,9 +17,13 @@ from .files import atomic_write
 
 def render_still(renderer, values: Mapping[str, Any], size: tuple[int, int], *, time: float = 0.0,
                  spp: int = 64, output=None):
-    """The converged image of a still view: ``spp`` frames path-traced, or one temporal window."""
-    if values["render_mode"] == "path-traced":
-        for k in range(spp):
+    """The converged image of a still view: ``spp`` frames path-traced, one temporal window real-time,
+    and both beside each other (split, difference): ``spp`` frames, or the window if it is longer."""
+    from .truth import path_traced, traces
+
+    if traces(values):
+        frames = spp if path_traced(values) else max(spp, int(values["taa_frames"]))
+        for k in range(frames):
             output = renderer.render(values, size, time=time, frame=k, output=output)
         return output
     return renderer.render_converged(values, size, time=time, output=output)

@@ -21,14 +21,19 @@ import moderngl
 import numpy as np
 
 from .passes import CLOUD_MODEL_INPUTS, Pass, Size
+from .schema import TRACED_MODES
 
 if TYPE_CHECKING:  # pragma: no cover
     from .pipeline import Renderer
 
 #: Weather-map texels per side of one majorant cell.
 MAJORANT_CELL_TEXELS = 8
-#: Parameters the tracer does not read (the present pass's, the real-time march's host settings).
-NOT_TRACED = ("exposure", "tone_mapping", "upsample_filter", "view", "render_scale", "taa_frames")
+#: Parameters the tracer does not read (the present pass's, the real-time march's host settings, and which
+#: image the frame shows: switching between the split and the difference view keeps the sums).
+NOT_TRACED = ("exposure", "tone_mapping", "upsample_filter", "view", "render_scale", "taa_frames", "render_mode",
+              "truth_difference_scale", "target_frame_ms")
+#: Rec. 709 luminance weights: what compare's error measures and the difference view compare.
+LUMINANCE = np.array([0.2126, 0.7152, 0.0722], np.float32)
 
 
 @dataclass(frozen=True)
@@ -156,8 +161,10 @@ class TruthPass(Pass):
     def _key_of(self, renderer: "Renderer", frame) -> tuple:
         values = tuple((k, _hashable(v)) for k, v in sorted(frame.values.items()) if k not in NOT_TRACED)
         fixture = self.fixture.key() if self.fixture is not None else None
-        return (values, tuple(frame.size), frame.uniforms["u_time"], frame.versions.get("weather_map"),
-                fixture, self.seed)
+        # The tracer reads the time only through the wind's drift (glsl/model/wind.glsl): a playing
+        # clock without wind keeps the sums.
+        drift = float(frame.values["wind_speed"]) * frame.uniforms["u_time"]
+        return (values, tuple(frame.size), drift, frame.versions.get("weather_map"), fixture, self.seed)
 
     def output(self, renderer: "Renderer", frame) -> moderngl.Framebuffer:
         size = tuple(frame.size)
@@ -266,26 +273,35 @@ class TruthPass(Pass):
 
 
 class TruthMeanPass(Pass):
-    """The sums' mean, (radiance, transmittance), published as what the present pass composes."""
+    """The sums' mean, (radiance, transmittance): in ``path-traced`` alone published as what the present
+    pass composes (in the real-time resolve's place); beside the real-time image (split, difference)
+    under its own name, which the present pass reads as ``u_truth``."""
 
     def publish(self, frame, fbo: moderngl.Framebuffer) -> None:
         super().publish(frame, fbo)
-        frame.textures["resolve"] = fbo.color_attachments[0]
+        if path_traced(frame.values):
+            frame.textures["resolve"] = fbo.color_attachments[0]
 
 
 def path_traced(values: Mapping[str, Any]) -> bool:
+    """The truth alone (no real-time passes)."""
     return values["render_mode"] == "path-traced"
 
 
+def traces(values: Mapping[str, Any]) -> bool:
+    """The truth runs: alone, or beside the real-time image (split, difference)."""
+    return values["render_mode"] in TRACED_MODES
+
+
 def truth_passes() -> list[Pass]:
-    """The tracer and its mean, enabled in ``render_mode = path-traced``."""
+    """The tracer and its mean, enabled where the render mode traces (path-traced, split, difference)."""
     noise = CLOUD_MODEL_INPUTS
     return [
         TruthPass("truth", "truth/path_trace.frag",
                   inputs={**noise, "u_transmittanceLut": "transmittance_lut", "u_skyAmbientLut": "sky_ambient_lut"},
-                  size=Size.OUTPUT, enabled=path_traced),
+                  size=Size.OUTPUT, enabled=traces),
         TruthMeanPass("truth_mean", "truth/mean.frag", inputs={"u_truthSum": "truth", "u_truthExtra": "truth.extra"},
-                      size=Size.OUTPUT, enabled=path_traced, filter=moderngl.NEAREST),
+                      size=Size.OUTPUT, enabled=traces, filter=moderngl.NEAREST),
     ]
 
 

@@ -16,6 +16,9 @@
 // T_air, S_air: the aerial-perspective volume.
 // Debug views of a term's radiance skip the sky; views of a value in [0, 1]
 // (maps, profile, density, transmittance, shadow) show it as it is.
+// With render_mode split or difference the truth is composed beside the clouds
+// (render/truth_display.glsl): the difference view compares the final image and
+// the radiance views (single, multiple, ambient).
 //
 // Reference: S. Hillaire, "A Scalable and Production Ready Sky and Atmosphere
 // Rendering Technique", EGSR 2020, sections 5.3-5.4; docs/environment.md.
@@ -27,6 +30,7 @@
 #include "../atmosphere/background.glsl"
 #include "../atmosphere/aerial_perspective.glsl"
 #include "../common/tone_mapping.glsl"
+#include "truth_display.glsl"
 
 uniform sampler2D u_clouds;      // the resolved window at the render resolution
 
@@ -97,6 +101,9 @@ vec4 airToGround(vec2 uv, vec3 ro, vec3 rd, float t) {
 void main() {
     vec2 uv = gl_FragCoord.xy / u_resolution;
     vec4 clouds = cloudsAt(gl_FragCoord.xy);
+#if SPLIT_VIEW
+    if (inTruthHalf(gl_FragCoord.xy)) clouds = truthAt(gl_FragCoord.xy);  // composed as the clouds are
+#endif
     vec3 ro = u_cameraPosition, rd = cameraRay(uv), sunDir = sunDirection();
     float tGround = groundDistance(ro, rd);
     vec3 pGround = ro + rd * max(tGround, 0.0);
@@ -110,7 +117,12 @@ void main() {
     vec3 behind;
     if (tGround > 0.0) behind = groundRadiance(pGround, sunDir) * airGround.a + airGround.rgb;
     else behind = backgroundRadiance(rd);
+  #if DIFFERENCE_VIEW
+    vec4 truth = truthAt(gl_FragCoord.xy);
+    o_color = vec4(differenceDisplayed(truth.a * behind + truth.rgb - (clouds.a * behind + clouds.rgb)), 1.0);
+  #else
     o_color = vec4(displayed(clouds.a * behind + clouds.rgb), 1.0);
+  #endif
 #elif VIEW == VIEW_ATMOSPHERE
     o_color = vec4(displayed(backgroundRadiance(rd)), 1.0);
 #elif VIEW == VIEW_AERIAL
@@ -122,8 +134,15 @@ void main() {
 #elif VIEW == VIEW_SHADOW
     o_color = vec4(vec3(tGround > 0.0 ? cloudShadow(pGround) : 0.0), 1.0);
 #elif VIEW == VIEW_SINGLE || VIEW == VIEW_MULTIPLE || VIEW == VIEW_AMBIENT
+  #if DIFFERENCE_VIEW
+    o_color = vec4(differenceDisplayed(truthAt(gl_FragCoord.xy).rgb - clouds.rgb), 1.0);
+  #else
     o_color = vec4(displayed(clouds.rgb), 1.0);
+  #endif
 #else
     o_color = vec4(clamp(clouds.rgb, 0.0, 1.0), 1.0);
+#endif
+#if SPLIT_VIEW && !LINEAR_OUTPUT
+    if (onSplitDivider(gl_FragCoord.xy)) o_color = vec4(SPLIT_DIVIDER, 1.0);
 #endif
 }
