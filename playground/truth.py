@@ -166,11 +166,16 @@ class TruthPass(Pass):
         drift = float(frame.values["wind_speed"]) * frame.uniforms["u_time"]
         return (values, tuple(frame.size), drift, frame.versions.get("weather_map"), fixture, self.seed)
 
-    def output(self, renderer: "Renderer", frame) -> moderngl.Framebuffer:
+    def _sized(self, renderer: "Renderer", frame) -> list[_Buffers]:
+        """The ping-pong pair at the frame's size (made anew, and so restarted, on a change)."""
         size = tuple(frame.size)
         if not self._buffers or self._buffers[0].sum.size != size:
             self.release()
             self._buffers = [self._make(renderer, size) for _ in range(2)]
+        return self._buffers
+
+    def output(self, renderer: "Renderer", frame) -> moderngl.Framebuffer:
+        self._sized(renderer, frame)
         key = self._key_of(renderer, frame)
         if key != self._trace_key:
             self._trace_key = key
@@ -187,7 +192,8 @@ class TruthPass(Pass):
         return _Buffers(textures[0], textures[1], renderer.ctx.framebuffer(textures))
 
     def extra_uniforms(self, renderer: "Renderer", frame, first_unit: int) -> dict[str, Any]:
-        read = self._buffers[1 - self._write]
+        # Sized here too: the live window's trial draw of a new program binds it before output() ran.
+        read = self._sized(renderer, frame)[1 - self._write]
         read.sum.use(first_unit)
         read.extra.use(first_unit + 1)
         out = {"u_previousSum": first_unit, "u_previousExtra": first_unit + 1,

@@ -339,12 +339,12 @@ class Panel:
             imgui.end_disabled()
             imgui.set_item_tooltip(f"Every {group} parameter back to its default.")
             for p in members:
-                self._draw_param(p)
+                self.draw_param(p)
             if group == "weather":
                 weather_panel.draw_summary(app)
             imgui.pop_id()
 
-    def _draw_param(self, p: schema.Param) -> None:
+    def draw_param(self, p: schema.Param) -> None:
         from imgui_bundle import imgui
 
         app = self.app

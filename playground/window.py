@@ -18,8 +18,9 @@ The window's other jobs live beside it: the camera and sun moves
 (:mod:`playground.camera`), mouse and keys (:mod:`playground.controls`), the
 open preset (:mod:`playground.session`), painting the map
 (:mod:`playground.weather_panel`), screenshots and frame times
-(:mod:`playground.capture`), clips recorded (:mod:`playground.recording`), and the frame
-budget that coarsens a moving view (:mod:`playground.interactive`).
+(:mod:`playground.capture`), clips recorded (:mod:`playground.recording`), the frame
+budget that coarsens a moving view (:mod:`playground.interactive`), and the ground truth's
+readout (:mod:`playground.truth_panel`).
 
 Faults never stop the window: a shader that does not compile keeps the last
 good program running and shows an overlay with the mapped file, line and
@@ -58,6 +59,7 @@ from .recording import Recording
 from .session import PresetSession
 from .shaders import ShaderError
 from .tour import Chapter, TourController
+from .truth_panel import TruthReadout
 from .weather_panel import Painter
 from .watch import Settler
 
@@ -162,6 +164,7 @@ class App:
         self._init_imgui()
         self.panel = ui.Panel(self)
         self.painter = Painter(self)  # before the preset, which brings its painted layer
+        self.truth_readout = TruthReadout(self)
         self.load_preset(preset_file)
         self.tour = TourController(self, tour) if tour else None
 
@@ -418,6 +421,8 @@ class App:
         level = self.budget.plan(self.values)
         self._render_scene(level.size(size), level.apply(self.values))
         self.budget.done(self.renderer.history_length >= int(self.values["taa_frames"]))
+        if self.show_panel:
+            self.truth_readout.draw()  # after the frame: the truth's sample count of the image shown
         self._present(size)
         want_scene = self.capture or self.screenshots.want_scene or self.recording.want_scene
         scene = self.read_scene() if want_scene else None
