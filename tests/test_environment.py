@@ -75,6 +75,24 @@ def test_the_shadow_map_inside_the_layer_follows_the_beer_shadow_map_approximati
     assert np.abs(got - want).mean() < 0.03
 
 
+def test_the_shadow_map_front_is_where_the_ray_meets_cloud_not_a_sample_of_its_grid(shadowed):
+    """d_front of every texel whose ray meets cloud against a 4096-step march along the same ray:
+    the map's 48 samples sit at the same altitudes on every ray, so a front rounded to them puts
+    whole rows of the clouds' sides at one front (horizontal bands of shadow). Measured: median
+    error 0.0097 of the map's step (bisected); planted, the front rounded to the first dense
+    sample's start (t - dt/2, the old code) gives 0.295."""
+    r, values = shadowed
+    i, j = np.meshgrid(np.arange(32.0), np.arange(32.0))
+    i, j = i.ravel(), j.ravel()
+    want = probe(r, "directFront(i, j, 4096)", ["direct_sun_march.glsl"], i=i, j=j)
+    got = probe(r, "shadowMapFront(i, j)", ["direct_sun_march.glsl"], i=i, j=j)
+    step = probe(r, "shadowRayLength(i, j)", ["direct_sun_march.glsl"], i=i, j=j) / values["shadow_steps"]
+    met = want > 0.0
+    assert met.mean() > 0.15, met.mean()
+    error = np.median(np.abs(got[met] - want[met]) / step[met])
+    assert error < 0.05, error
+
+
 # ---- numpy helpers -------------------------------------------------------------------------------------
 
 def sun_direction(values) -> np.ndarray:

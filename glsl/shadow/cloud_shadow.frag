@@ -11,6 +11,13 @@
 // (cloud_shadow.glsl). One texel answers the ground, the air in front of the
 // clouds (light shafts) and any point inside the layer with one fetch.
 //
+// The span's ends are found by bisection between the samples either side of them
+// (cloudEdge), not rounded to the samples: every ray's samples sit at the same altitudes
+// (they start at the layer's top), so rounded fronts would fall on a few altitudes one
+// step apart, and g of a dense cloud (tenths per metre) turns a front tens of metres early
+// into an optical depth of tens: the ambient light of the clouds' sides (lighting/ambient.glsl)
+// in horizontal bands one shadow step apart (417 m of altitude for the storm preset's 24 steps).
+//
 // Reference: S. Hillaire, "Physically Based Sky, Atmosphere and Cloud Rendering in
 // Frostbite", SIGGRAPH 2016 course, section 5.8 (Beer shadow maps); docs/environment.md.
 
@@ -19,6 +26,20 @@
 #include "../model/density.glsl"
 
 out vec4 o_shadow;
+
+//: Halvings of the interval between an empty and a dense sample that place a span's end:
+//: 2^-6 of a step (7 m of altitude for the storm preset's steps), below a pixel's footprint.
+const int SHADOW_EDGE_BISECTIONS = 6;
+
+// The depth between `outside` (no cloud) and `inside` (cloud) along start - l t where the
+// cloud begins, by bisection on its density (either order of the two depths).
+float cloudEdge(vec3 start, vec3 l, float outside, float inside) {
+    for (int k = 0; k < SHADOW_EDGE_BISECTIONS; ++k) {
+        float mid = 0.5 * (outside + inside);
+        if (cloudDensity(start - l * mid) > 0.0) inside = mid; else outside = mid;
+    }
+    return 0.5 * (outside + inside);
+}
 
 void main() {
     ShadowFrame f = shadowFrame();
@@ -33,11 +54,12 @@ void main() {
             float t = segment.x + (float(i) + 0.5) * dt;
             float rho = cloudDensity(start - f.l * t);
             if (rho > 0.0) {
-                front = front < 0.0 ? t - 0.5 * dt : front;
-                back = t + 0.5 * dt;
+                front = front < 0.0 ? cloudEdge(start, f.l, max(t - dt, segment.x), t) : front;
+                back = t;
                 tau += sigmaT * rho * dt;
             }
         }
+        if (front >= 0.0) back = cloudEdge(start, f.l, min(back + dt, segment.y), back);
     }
     float span = max(back - front, 1.0);
     o_shadow = front < 0.0 ? vec4(f.far * 4.0, 0.0, 0.0, 1.0) : vec4(front, tau / span, tau, 1.0);
