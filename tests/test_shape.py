@@ -123,3 +123,28 @@ def test_powder_leaves_the_ambient_light_alone():
     # The sun's light falls: measured mean 8-bit grey 9.90 -> 2.03 at powder 1 (with the
     # ambient view unchanged, bit for bit, above).
     assert single[1].mean() < single[0].mean() - 1.0, (single[0].mean(), single[1].mean())
+
+
+@pytest.mark.parametrize("shape, anvil", [(0.9, 1.0), (0.9, 0.5), (0.3, 0.0)])
+def test_shaped_coverage_bound_holds_over_every_height_interval(shape, anvil):
+    """The path tracer's majorant takes shapedCoverageBound(c, lo, hi) as the most coverage over
+    [lo, hi]. With the anvil the domes' threshold gives way above 0.6 h (it rises, falls and rises
+    again), so the bound is checked against a dense scan of shapedCoverage over each interval."""
+    rng = np.random.default_rng(7)
+    n = 4000
+    c = rng.uniform(0.0, 1.0, n)
+    lo = rng.uniform(0.0, 1.0, n)
+    hi = np.minimum(lo + rng.uniform(0.0, 0.5, n), 1.0)
+    values = fast_values(coverage_shape=shape, anvil_bias=anvil)
+    uniforms, defines = schema.uniforms(values), schema.defines(values)
+    bound = evaluate("shapedCoverageBound(c, lo, hi)", includes=["model/shape.glsl"], uniforms=uniforms,
+                     defines=defines, c=c, lo=lo, hi=hi)
+    worst = np.full(n, -1.0)
+    for t in np.linspace(0.0, 1.0, 33):  # 33 heights across each interval, its ends included
+        h = lo + t * (hi - lo)
+        worst = np.maximum(worst, evaluate("shapedCoverage(c, h)", includes=["model/shape.glsl"],
+                                           uniforms=uniforms, defines=defines, c=c, h=h))
+    # Measured: no violation (least margin 0 at the ends). Planted bug, the threshold's least value
+    # taken at 0.9 h (its local minimum lies just below 0.9 when anvil_bias < 1): violations at
+    # (0.9, 0.5); the threshold at lo alone (the bound before the anvil gave way): violations at both.
+    assert np.all(bound >= worst - 1e-6), (int(np.sum(bound < worst - 1e-6)), float(np.max(worst - bound)))
