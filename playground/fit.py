@@ -32,6 +32,13 @@ from .compare import BLOCK, Row, _resolved, cached_truth_halves, format_table, m
 #: The parameters fitted: Wrenninge's octaves, and Schneider's powder (it darkens the thin parts,
 #: where the octaves are too bright against the truth).
 FITTED = ("ms_a", "ms_b", "ms_c", "powder")
+#: The parameters each ``ms_model`` adds to FITTED.
+MODEL_FITTED = {"wrenninge": (), "slab": ("ms_slab_depth",)}
+
+
+def fitted_names(values: Mapping[str, Any]) -> tuple[str, ...]:
+    """The parameters fitted for the view's multiple-scattering model."""
+    return FITTED + MODEL_FITTED[values["ms_model"]]
 
 
 @dataclass
@@ -111,19 +118,20 @@ def nelder_mead(f: Callable[[np.ndarray], float], x0: Sequence[float], lo: Seque
 
 def fit(renderer, views: Sequence[View], start: Mapping[str, float], trials: int = 60,
         report: Callable[[str], None] = lambda line: None) -> tuple[dict[str, float], float]:
-    """The fitted parameters (FITTED) and their objective: the mean square of the final RMSE over
+    """The fitted parameters (fitted_names) and their objective: the mean square of the final RMSE over
     the views."""
-    bounds = [(schema.BY_NAME[n].min, schema.BY_NAME[n].max) for n in FITTED]
+    names = fitted_names(views[0].values)
+    bounds = [(schema.BY_NAME[n].min, schema.BY_NAME[n].max) for n in names]
 
     def objective(x: np.ndarray) -> float:
-        params = dict(zip(FITTED, map(float, x)))
+        params = dict(zip(names, map(float, x)))
         score = float(np.mean([final_error(v.rows(renderer, params)) ** 2 for v in views]))
         report("  " + " ".join(f"{k}={v:.3f}" for k, v in params.items()) + f"  final {np.sqrt(score):.1%}")
         return score
 
-    x, score = nelder_mead(objective, [start[n] for n in FITTED], [b[0] for b in bounds], [b[1] for b in bounds],
+    x, score = nelder_mead(objective, [start[n] for n in names], [b[0] for b in bounds], [b[1] for b in bounds],
                            trials=trials)
-    return dict(zip(FITTED, map(float, x))), score
+    return dict(zip(names, map(float, x))), score
 
 
 def run_fit(args) -> int:
@@ -146,7 +154,7 @@ def run_fit(args) -> int:
             args.preset = ref
             views.append(prepare_view(renderer, presets.read(ref).name, values_from_args(args), size, spp, cache, block))
         before = {v.name: v.rows(renderer, {}) for v in views}
-        initial = {n: float(views[0].values[n]) for n in FITTED}
+        initial = {n: float(views[0].values[n]) for n in fitted_names(views[0].values)}
         fitted, _ = fit(renderer, views, initial, trials, report=print)
         after = {v.name: v.rows(renderer, fitted) for v in views}
         renderer.release()

@@ -28,7 +28,10 @@ if TYPE_CHECKING:  # pragma: no cover
 #: Weather-map texels per side of one majorant cell.
 MAJORANT_CELL_TEXELS = 8
 #: Parameters the tracer does not read (the present pass's, the real-time march's host settings).
-NOT_TRACED = ("exposure", "tone_mapping", "upsample_filter", "view", "render_scale", "taa_frames")
+#: What the tracer does not read: the display, the real-time march's resolution and the real-time
+#: lighting model's approximations (the truth is what they approximate).
+NOT_TRACED = ("exposure", "tone_mapping", "upsample_filter", "view", "render_scale", "taa_frames",
+              "ms_model", "ms_slab_depth", "ms_octaves", "ms_a", "ms_b", "ms_c", "powder")
 
 
 @dataclass(frozen=True)

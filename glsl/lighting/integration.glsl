@@ -25,6 +25,11 @@ float oneMinusExpOverX(float x) {
     return x < 0.05 ? 1.0 - x * (0.5 - x * (1.0 / 6.0 - x / 24.0)) : (1.0 - exp(-x)) / x;
 }
 
+// The light a step scatters in before the transmittance to its start: Hillaire's or the naive sum.
+vec3 stepInscatter(vec3 source, float sigmaT, float dx, bool hillaire) {
+    return hillaire ? source * dx * oneMinusExpOverX(sigmaT * dx) : source * dx;
+}
+
 vec4 integrateStepHillaire(vec4 state, vec3 source, float sigmaT, float dx) {
     vec3 inscatter = source * dx * oneMinusExpOverX(sigmaT * dx);
     return vec4(state.rgb + state.a * inscatter, state.a * beerLambert(sigmaT * dx));

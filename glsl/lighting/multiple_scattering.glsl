@@ -52,3 +52,21 @@ float scatteringOctaves(float cosTheta, float tauSun, int firstOctave, int octav
     octavePhases(cosTheta, octaves, abc, weighted);
     return scatteringOctavesFromPhases(weighted, tauSun, firstOctave, octaves, abc.x);
 }
+
+// ms_model = slab: light scattered more than once wanders far through the cloud before it
+// leaves, and thin cloud lets it out through every side, while a thick cloud sends most of it
+// back. The octaves i >= 1 of a view ray are therefore gathered apart and scaled, once per ray,
+// by the diffuse albedo of a conservative slab as thick as the ray's cloud (two-stream):
+//
+//   R(tau) = tau (1 - g) / (2 + tau (1 - g)) = tau / (tau + D),   D = 2 / (1 - g),
+//   tau = -ln Tr(ray),   L = L_single + R(tau) L_octaves,
+//
+// D (ms_slab_depth) the thickness that sends back half; D = 0 leaves the octaves unscaled.
+// Octave 0 (single scattering) is left alone: it is right against the truth.
+//
+// Reference: C. F. Bohren, "Multiple scattering of light and some of its observable
+// consequences", Am. J. Phys. 55, 1987 (the two-stream slab).
+float slabAlbedo(float transmittance, float depth) {
+    float tau = -log(max(transmittance, 1e-30));
+    return depth > 0.0 ? tau / (tau + depth) : 1.0;
+}

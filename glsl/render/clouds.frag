@@ -80,6 +80,14 @@ float fullDensity(vec3 p, vec2 cheap, NoiseLod lod) {
 float rayPhases[MAX_SCATTERING_OCTAVES];
 Ambient rayLight;
 
+// The octaves that the sun's source sums at a sample: all of them, or with ms_model = slab
+// single scattering alone (the octaves i >= 1 are gathered apart, in rayOctaves).
+#if MS_MODEL == MS_MODEL_SLAB
+  #define SOURCE_OCTAVES 1
+#else
+  #define SOURCE_OCTAVES u_msOctaves
+#endif
+
 // The in-scattered source sigma_s * L_scat at p (or the debug view's term) for
 // density rho and optical depth toward the sun tauSun.
 vec3 inScatteredSource(vec3 p, float rho, float tauSun, float cosTheta, vec3 sun, vec3 abc) {
@@ -90,14 +98,39 @@ vec3 inScatteredSource(vec3 p, float rho, float tauSun, float cosTheta, vec3 sun
     return vec3(sigmaT * rho * beerLambert(tauSun));  // sunlight reaching what is seen
 #elif VIEW == VIEW_SINGLE
     return u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 0, 1, abc.x), rho);
+#elif VIEW == VIEW_MULTIPLE && MS_MODEL == MS_MODEL_SLAB
+    return vec3(0.0);  // all in rayOctaves
 #elif VIEW == VIEW_MULTIPLE
     return u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 1, u_msOctaves, abc.x), rho);
 #elif VIEW == VIEW_AMBIENT
     return u_sigmaS * rho * ambientRadiance(rayLight, p, layerFraction(p));
 #else
-    return u_sigmaS * rho * (sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 0, u_msOctaves, abc.x), rho)
+    return u_sigmaS * rho * (sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 0, SOURCE_OCTAVES, abc.x), rho)
                              + ambientRadiance(rayLight, p, layerFraction(p)));
 #endif
+}
+
+#if MS_MODEL == MS_MODEL_SLAB && (VIEW == VIEW_FINAL || VIEW == VIEW_MULTIPLE)
+  #define SLAB_OCTAVES 1
+#else
+  #define SLAB_OCTAVES 0
+#endif
+#if SLAB_OCTAVES
+// ms_model = slab: the octaves i >= 1 in-scattered along the ray, before the slab's albedo
+// (lighting/multiple_scattering.glsl's slabAlbedo) scales them at its end.
+vec3 rayOctaves = vec3(0.0);
+#endif
+
+// One step of the march: its sample's source integrated over dt into state (and, with
+// ms_model = slab, its octaves into rayOctaves).
+vec4 marchStep(vec4 state, vec3 p, float rho, float tauSun, float cosTheta, vec3 sun, vec3 abc, float dt) {
+    float sigmaT = u_sigmaS + u_sigmaA;
+    vec3 source = inScatteredSource(p, rho, tauSun, cosTheta, sun, abc);
+#if SLAB_OCTAVES
+    vec3 octaves = u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 1, u_msOctaves, abc.x), rho);
+    rayOctaves += state.a * stepInscatter(octaves, sigmaT * rho, dt, HILLAIRE != 0);
+#endif
+    return integrateStep(state, source, sigmaT * rho, dt, HILLAIRE != 0);
 }
 
 void main() {
@@ -166,9 +199,8 @@ void main() {
   #else
             float tauSun = rho > 0.0 ? marchOpticalDepth(p, sunDir, true, lightStepsAt(lod), lod) : 0.0;
   #endif
-            vec3 source = inScatteredSource(p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc);
             float before = state.a;
-            state = integrateStep(state, source, sigmaT * rho, dt, HILLAIRE != 0);
+            state = marchStep(state, p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc, dt);
             depthSum += ts * (before - state.a);
             done = state.a < u_earlyExitTransmittance;
         }
@@ -193,12 +225,14 @@ void main() {
         float rho = referenceDensity(p);
         float tauSun = referenceOpticalDepth(p, sunDir);
   #endif
-        vec3 source = inScatteredSource(p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc);
         float before = state.a;
-        state = integrateStep(state, source, sigmaT * rho, dt, HILLAIRE != 0);
+        state = marchStep(state, p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc, dt);
         depthSum += ts * (before - state.a);
         done = state.a < u_earlyExitTransmittance;
     }
+#endif
+#if SLAB_OCTAVES
+    state.rgb += slabAlbedo(state.a, u_msSlabDepth) * rayOctaves;
 #endif
     float opacity = 1.0 - state.a;
     o_depth.r = opacity > 1e-4 ? depthSum / opacity : u_maxDistance;
