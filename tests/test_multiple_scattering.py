@@ -154,3 +154,47 @@ def test_the_renderers_cloud_phase_scales_every_lobe_by_c_to_the_i(probe, tmp_pa
     # Measured: at most 4.1e-6 (jendersie-deon; the others 4e-7). With the Draine lobe's g left
     # unscaled by c^i (the octaves' attenuation ignored), draine gives 3.6 and jendersie-deon 1.5.
     assert error < 1e-4
+
+
+# -- ms_model = slab: the octaves i >= 1 scaled by a two-stream slab's albedo -------------------
+
+def slab_albedo_reference(transmittance, depth):
+    """R = tau / (tau + D), tau = -ln Tr (two-stream conservative slab), 1 where D = 0; float64."""
+    tau = -np.log(np.maximum(transmittance, 1e-30))
+    return np.where(depth > 0, tau / np.maximum(tau + depth, 1e-300), 1.0)
+
+
+def test_slab_albedo_matches_the_two_stream_form(probe):
+    t, d = (f32(c) for c in zip(*itertools.product([1.0, 0.9, 0.5, 0.02, 1e-6, 0.0], [0.0, 0.5, 2.5, 13.0])))
+    got = probe("slabAlbedo(t, d)", includes=["lighting/multiple_scattering.glsl", "octaves_hg.glsl"],
+                include_dirs=[TESTS_GLSL], t=t, d=d).astype(np.float64)
+    # Planted tau / (tau + 2 D) misses by 0.17 (measured); the bound is 1e-5 relative + 1e-6.
+    assert_allclose(got, slab_albedo_reference(t, d), rtol=1e-5, atol=1e-6)
+
+
+def _octave_view(model: str, **changes):
+    from render_helpers import fast_values, renderer
+
+    r = renderer()
+    r.render(fast_values(view="multiple", ms_model=model, **changes), (32, 18))
+    return r.read_float("resolved")
+
+
+def test_slab_scales_each_rays_octaves_by_the_albedo_of_its_cloud():
+    """The clouds pass's slab octaves are Wrenninge's of the same ray times R(Tr of the ray)."""
+    plain = _octave_view("wrenninge")
+    slab = _octave_view("slab", ms_slab_depth=2.5)
+    assert plain[..., :3].max() > 0 and (plain[..., 3] < 0.5).any()
+    np.testing.assert_array_equal(slab[..., 3], plain[..., 3])  # the transmittance is the model's input
+    expected = plain[..., :3] * slab_albedo_reference(plain[..., 3].astype(np.float64), 2.5)[..., None]
+    # Planted (measured): R(1) (no cloud) at the ray's end misses by 0.66 of the octaves' largest pixel,
+    # tau / (tau + 2 D) by 0.17 of it: the bound is 1e-4 of it.
+    np.testing.assert_allclose(slab[..., :3], expected, rtol=0, atol=1e-4 * plain[..., :3].max())
+
+
+def test_slab_with_no_depth_is_wrenninges_sum():
+    """At D = 0 the slab's octaves, gathered apart, add up to Wrenninge's (float32 rounding)."""
+    plain = _octave_view("wrenninge")[..., :3]
+    # Planted: rayOctaves left out at the end of the march misses by the largest pixel itself (1.0 of it).
+    np.testing.assert_allclose(_octave_view("slab", ms_slab_depth=0.0)[..., :3], plain, rtol=0,
+                               atol=1e-5 * plain.max())
