@@ -77,7 +77,7 @@ def without_powder(tmp_path):
     shutil.copytree(GLSL_ROOT, root)
     frag = root / "render/clouds.frag"
     text, count = re.subn(r"powdered\((scatteringOctavesFromPhases\([^()]*\)), rho\)", r"\1", frag.read_text())
-    assert count == 3  # the final, single and multiple views
+    assert count == 4  # the final, single and multiple views, and ms_model = slab's octaves
     frag.write_text(text)
     return root
 
