@@ -21,7 +21,11 @@ section 4), in the talk's order, each rung adding one optimisation to the last:
     the clouds pass at half or a quarter of each side (``render_scale``);
 ``temporal-upscaling``
     past the talk's ladder: one pixel of every 4x4 block marched per frame, the others
-    reprojected from the history (``temporal_upscale``, playground/upscale.py).
+    reprojected from the history (``temporal_upscale``, playground/upscale.py);
+``space-skipping``
+    back at full resolution, without the upscaling: the march crosses the cells of a coarse map of
+    upper bounds of the density in one step where they hold no cloud (``space_skipping``,
+    playground/majorant.py).
 
 A rung turns on its parameters at the values of the preset (and ``--set``); the
 reference turns them all off. Every rung shares the preset's view, with
@@ -77,6 +81,7 @@ REFERENCE = {
     "lod": False,
     "render_scale": "full",
     "temporal_upscale": False,
+    "space_skipping": False,
 }
 
 
@@ -102,6 +107,8 @@ RUNGS: tuple[Rung, ...] = (
     Rung("half-resolution", "clouds pass at half of each side", sets={"render_scale": "half"}),
     Rung("quarter-resolution", "clouds pass at a quarter of each side", sets={"render_scale": "quarter"}),
     Rung("temporal-upscaling", "one pixel of every 4x4 block per frame, the rest reprojected", sets={"temporal_upscale": True}),
+    Rung("space-skipping", "full resolution again; empty cells of a bound map crossed in one step",
+         sets={"render_scale": "full", "temporal_upscale": False, "space_skipping": True}),
 )
 RUNG_NAMES = tuple(r.name for r in RUNGS)
 

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any, Mapping
 
 import moderngl
 
+from .majorant import SKIP_MAJORANT, TRUTH_MAJORANT
 from .passes import CLOUD_MODEL_INPUTS, Pass, Size
 from .weather import SimulationPass
 from .truth import path_traced, truth_passes
@@ -70,7 +71,7 @@ class CloudsPass(Pass):
     """The ray march, into this frame's slot of the temporal window (colour and depth)."""
 
     def extra_defines(self, values: Mapping[str, Any], frame: Frame | None = None) -> dict[str, int]:
-        return {"TEMPORAL_UPSCALE": int(upscaling(values)), "UPSCALE_BLOCK": UPSCALE_BLOCK}
+        return {"TEMPORAL_UPSCALE": int(upscaling(values)), "UPSCALE_BLOCK": UPSCALE_BLOCK, **SKIP_MAJORANT.defines()}
 
     def output(self, renderer: "Renderer", frame: Frame) -> moderngl.Framebuffer:
         return frame.slot.fbo
@@ -135,6 +136,10 @@ def _real_time(values: Mapping[str, Any]) -> bool:
     return not path_traced(values)
 
 
+def _skipping_space(values: Mapping[str, Any]) -> bool:
+    return _real_time(values) and bool(values["space_skipping"] and values["skip_empty"])
+
+
 def _resolved(values: Mapping[str, Any]) -> bool:
     return _real_time(values) and not upscaling(values)
 
@@ -159,6 +164,9 @@ def default_passes() -> list[Pass]:
         Pass("weather_map", "weather/weather_map.frag", cached=True, size=lambda v: (v["weather_size"],) * 2,
              inputs={"u_noiseWeather": "noise.weather", "u_simState": "weather_state", "u_paint": "weather.paint"},
              dtype="f1", repeat_x=True, repeat_y=True, schema_defines=("WEATHER",)),
+        # Upper bounds of the coverage over coarse cells (playground/majorant.py), rebuilt with the map.
+        TRUTH_MAJORANT.make_pass(path_traced),
+        SKIP_MAJORANT.make_pass(_skipping_space),
         # Hillaire's atmosphere (docs/atmosphere.md): each table is rebuilt only when what it reads changes.
         Pass("transmittance_lut", "atmosphere/transmittance_lut.frag", size=(256, 64), cached=True,
              enabled=_atmosphere),
@@ -177,7 +185,8 @@ def default_passes() -> list[Pass]:
              size=_table_size(AERIAL_PERSPECTIVE_SIZE), cached=True, enabled=_atmosphere),
         CloudsPass("clouds", "render/clouds.frag",
                    inputs={**noise, "u_blueNoiseTexture": "blue_noise", **transmittance, **shadow,
-                           "u_skyAmbientLut": "sky_ambient_lut", "u_aerialPerspectiveLut": "aerial_perspective_lut"},
+                           "u_skyAmbientLut": "sky_ambient_lut", "u_aerialPerspectiveLut": "aerial_perspective_lut",
+                           "u_coverageMajorant": SKIP_MAJORANT.name},
                    size=Size.RENDER, enabled=_real_time),
         ResolvePass("resolve", "render/resolve.frag", inputs={"u_depth": "depth"}, size=Size.RENDER,
                     enabled=_resolved),

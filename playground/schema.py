@@ -158,6 +158,8 @@ def _show(value: Any) -> str:
 
 
 _PHASES = ("hg", "two-lobe-hg", "draine", "jendersie-deon")
+#: Weather-map texels a side of one cell of the march's space skipping (playground/majorant.py).
+SPACE_SKIPPING_CELL = 4
 VIEWS = ("final", "coverage", "type", "profile", "density", "transmittance", "single", "multiple", "ambient",
          "atmosphere", "aerial", "shadow", "ground")
 
@@ -340,6 +342,10 @@ PARAMS: tuple[Param, ...] = (
        "Skip low-density samples: cheap density first, detail noise and lighting only where there is cloud, "
        "long steps through empty space and a step back on entering cloud (off: full density and lighting at every step).",
        kind="define"),
+    _p("space_skipping", "bool", False, "march",
+       "Empty space in one step: where a coarse map of upper bounds of the coverage and the height profile's bound "
+       "say a cell of the map holds no cloud along the ray, the march jumps to the cell's boundary (off: long "
+       "steps through all of it).", kind="define", requires={"skip_empty": (True,)}),
     _p("skip_density", "float", 0.02, "march",
        "Skip samples that are at most this dense, judged by the cheap density (an upper bound; 0 skips only empty space).",
        0.0, 1.0, requires={"skip_empty": (True,)}),
@@ -428,6 +434,10 @@ def override(values: Mapping[str, Any], changes: Mapping[str, Any], where: str) 
 
 def check(values: Mapping[str, Any], where: str) -> None:
     """Constraints between parameters."""
+    if values["space_skipping"] and values["weather_size"] % SPACE_SKIPPING_CELL:
+        raise PlaygroundError(
+            f"{where}: space_skipping needs weather_size={values['weather_size']} to be a multiple of "
+            f"{SPACE_SKIPPING_CELL} (the skipping's cells tile the map)")
     if values["cloud_top"] <= values["cloud_bottom"]:
         raise PlaygroundError(
             f"{where}: cloud_top={_fmt(values['cloud_top'])} must be above cloud_bottom={_fmt(values['cloud_bottom'])}"

@@ -5,8 +5,8 @@ ping-pong pair of targets, and restarts them whenever anything the tracer reads 
 parameter, the size, the time, the noise, the fixture); :class:`TruthMeanPass` divides them
 into the image the present pass composes, in the place of the real-time resolve.
 
-The majorant of delta tracking comes from :func:`coverage_majorant`, a small texture baked
-here from the weather map, and from the height profile in GLSL (``glsl/truth/medium.glsl``).
+The majorant of delta tracking comes from the coverage majorant (playground/majorant.py), a small
+texture baked from the weather map, and from the height profile in GLSL (``glsl/model/density_bound.glsl``).
 A :class:`Fixture` replaces the clouds by a density grid in a box, for the analytic and the
 Mitsuba tests.
 """
@@ -20,13 +20,12 @@ from typing import TYPE_CHECKING, Any, Mapping
 import moderngl
 import numpy as np
 
+from .majorant import TRUTH_MAJORANT, coverage_majorant  # noqa: F401 (coverage_majorant re-exported)
 from .passes import CLOUD_MODEL_INPUTS, Pass, Size
 
 if TYPE_CHECKING:  # pragma: no cover
     from .pipeline import Renderer
 
-#: Weather-map texels per side of one majorant cell.
-MAJORANT_CELL_TEXELS = 8
 #: Parameters the tracer does not read (the present pass's, the real-time march's host settings).
 NOT_TRACED = ("exposure", "tone_mapping", "upsample_filter", "view", "render_scale", "taa_frames")
 
@@ -89,31 +88,6 @@ def _hg_cone(g: float, mu_c: float) -> float:
     return (1.0 - g * g) / (2.0 * g) * (1.0 / (1.0 - g) - 1.0 / math.sqrt(1.0 + g * g - 2.0 * g * mu_c))
 
 
-def coverage_majorant(weather_r: np.ndarray, cell: int = MAJORANT_CELL_TEXELS) -> np.ndarray:
-    """The largest coverage noise each chunk starting in a cell can meet: (cells, cells) float32.
-
-    ``weather_r``: the weather map's coverage channel in [0, 1], (size, size), tiling. Bilinear
-    filtering at a point mixes the texels around it, so each texel first takes the largest of its
-    3x3 neighbours; each cell then takes the largest of its texels, and of its 3x3 neighbouring
-    cells, since a chunk no longer than a cell's width ends at most one cell away.
-    """
-    size = weather_r.shape[0]
-    if size % cell or weather_r.shape[1] != size:
-        raise ValueError(f"the weather map ({weather_r.shape}) must be square and a multiple of {cell} texels")
-    m = _dilate(weather_r.astype(np.float32))
-    cells = m.reshape(size // cell, cell, size // cell, cell).max(axis=(1, 3))
-    return _dilate(cells)
-
-
-def _dilate(a: np.ndarray) -> np.ndarray:
-    """Each element the largest of its 3x3 neighbourhood, wrapping (the maps tile)."""
-    out = a.copy()
-    for dy in (-1, 0, 1):
-        for dx in (-1, 0, 1):
-            out = np.maximum(out, np.roll(np.roll(a, dy, 0), dx, 1))
-    return out
-
-
 @dataclass
 class _Buffers:
     """One side of the ping-pong pair: the sums (rgb, samples) and the extras (transmittance, cut)."""
@@ -141,13 +115,11 @@ class TruthPass(Pass):
     _buffers: list = field(default_factory=list, init=False, repr=False)
     _write: int = field(default=0, init=False)
     _trace_key: Any = field(default=None, init=False, repr=False)
-    _majorant: moderngl.Texture | None = field(default=None, init=False, repr=False)
-    _majorant_key: Any = field(default=None, init=False, repr=False)
     _fixture_texture: moderngl.Texture | None = field(default=None, init=False, repr=False)
     _fixture_key: Any = field(default=None, init=False, repr=False)
 
     def extra_defines(self, values: Mapping[str, Any], frame=None) -> dict[str, int]:
-        return {"TRUTH_FIXTURE": int(self.fixture is not None)}
+        return {"TRUTH_FIXTURE": int(self.fixture is not None), **TRUTH_MAJORANT.defines()}
 
     def restart(self) -> None:
         """Forget the sums: the next frame is the first sample."""
@@ -186,9 +158,7 @@ class TruthPass(Pass):
         out = {"u_previousSum": first_unit, "u_previousExtra": first_unit + 1,
                "u_truthSample": self.samples, "u_truthSeed": int(self.seed), **self._forward_uniforms(frame.values)}
         if self.fixture is None:
-            majorant, chunk = self._coverage_majorant(renderer, frame)
-            majorant.use(first_unit + 2)
-            out.update(u_truthMajorant=first_unit + 2, u_truthChunk=chunk)
+            out.update(u_truthChunk=TRUTH_MAJORANT.cell_width(frame.values))
         else:
             self._fixture_density(renderer).use(first_unit + 2)
             f = self.fixture
@@ -209,22 +179,6 @@ class TruthPass(Pass):
             self._forward = {"u_truthForwardCos": math.cos(math.radians(cone)) if cone > 0 else 2.0,
                              "u_truthForwardShare": f, "u_truthProposalShare": q}
         return self._forward
-
-    def _coverage_majorant(self, renderer: "Renderer", frame) -> tuple[moderngl.Texture, float]:
-        weather = frame.textures["weather_map"]
-        key = (frame.versions.get("weather_map"), weather.size)
-        if key != self._majorant_key:
-            if self._majorant is not None:
-                self._majorant.release()
-            w, h = weather.size
-            r = np.frombuffer(weather.read(), np.uint8).reshape(h, w, 4)[..., 0] / np.float32(255.0)
-            cells = coverage_majorant(r)
-            tex = renderer.ctx.texture(cells.shape[::-1], 1, np.ascontiguousarray(cells, np.float32).tobytes(), dtype="f4")
-            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            tex.repeat_x = tex.repeat_y = True
-            self._majorant, self._majorant_key = tex, key
-        cells = self._majorant.size[0]
-        return self._majorant, float(frame.values["coverage_scale"]) / cells
 
     def _fixture_density(self, renderer: "Renderer") -> moderngl.Texture:
         key = self.fixture.key()
@@ -257,11 +211,10 @@ class TruthPass(Pass):
         for b in self._buffers:
             b.release()
         self._buffers = []
-        for tex in (self._majorant, self._fixture_texture):
-            if tex is not None:
-                tex.release()
-        self._majorant = self._fixture_texture = None
-        self._majorant_key = self._fixture_key = self._trace_key = None
+        if self._fixture_texture is not None:
+            self._fixture_texture.release()
+        self._fixture_texture = None
+        self._fixture_key = self._trace_key = None
         self.samples = 0
 
 
@@ -282,7 +235,8 @@ def truth_passes() -> list[Pass]:
     noise = CLOUD_MODEL_INPUTS
     return [
         TruthPass("truth", "truth/path_trace.frag",
-                  inputs={**noise, "u_transmittanceLut": "transmittance_lut", "u_skyAmbientLut": "sky_ambient_lut"},
+                  inputs={**noise, "u_transmittanceLut": "transmittance_lut", "u_skyAmbientLut": "sky_ambient_lut",
+                          "u_coverageMajorant": TRUTH_MAJORANT.name},
                   size=Size.OUTPUT, enabled=path_traced),
         TruthMeanPass("truth_mean", "truth/mean.frag", inputs={"u_truthSum": "truth", "u_truthExtra": "truth.extra"},
                       size=Size.OUTPUT, enabled=path_traced, filter=moderngl.NEAREST),

@@ -22,10 +22,13 @@ QUICK = {**FAST, "max_distance": 3000.0}
 SETS = [f"{k}={v}" for k, v in QUICK.items()]
 
 
+RUNG_INDEX = {name: i for i, name in enumerate(bench.RUNG_NAMES)}
+
+
 def test_the_rungs_are_the_talks_in_its_order():
     assert bench.RUNG_NAMES == ("reference", "early-exit", "skip-low-density", "temporal-aa",
                                 "variable-step", "level-of-detail", "half-resolution", "quarter-resolution",
-                                "temporal-upscaling")
+                                "temporal-upscaling", "space-skipping")
 
 
 def test_each_rung_turns_on_one_more_optimisation():
@@ -39,11 +42,14 @@ def test_each_rung_turns_on_one_more_optimisation():
         changed = {k for k in v if v[k] != before[k]}
         assert changed <= set(rung.turns_on) | set(rung.sets), (rung.name, changed)
         assert v["max_distance"] == distance and v["max_steps"] == steps
-    last = rungs[-1][1]
+    last = rungs[RUNG_INDEX["quarter-resolution"]][1]
     for name in ("early_exit_transmittance", "skip_empty", "taa_frames", "blue_noise", "step_size", "step_growth",
                  "lod"):
         assert last[name] == values[name]
     assert last["render_scale"] == "quarter"
+    # The rungs past the talk's at full resolution again, without the upscaling.
+    optimised = rungs[RUNG_INDEX["space-skipping"]][1]
+    assert optimised["render_scale"] == "full" and not optimised["temporal_upscale"] and optimised["space_skipping"]
 
 
 def test_psnr_and_rmse():
@@ -77,7 +83,7 @@ def test_run_ladder_measures_every_rung_against_the_reference():
     # Temporal upscaling, converged (16 N frames), is the quarter rung's image.
     bounds = {"early-exit": 55.0, "skip-low-density": 50.0, "temporal-aa": 30.0, "variable-step": 30.0,
               "level-of-detail": 30.0, "half-resolution": 25.5, "quarter-resolution": 25.0,
-              "temporal-upscaling": 25.0}
+              "temporal-upscaling": 25.0, "space-skipping": 30.0}
     assert {r.rung.name: r.psnr_db > bounds[r.rung.name] for r in results[1:]} == dict.fromkeys(bounds, True), \
         {r.rung.name: round(r.psnr_db, 1) for r in results[1:]}
     # The reference image is the plain reference march, rendered on its own.

@@ -12,6 +12,7 @@ from playground import schema
 from playground.noise import NoiseTextures
 from playground.pipeline import Renderer
 from playground.probe import context, evaluate
+from playground.majorant import TRUTH_MAJORANT
 from playground.truth import Fixture, coverage_majorant
 
 from march_reference import camera_rays
@@ -139,8 +140,8 @@ def test_chunk_majorant_bounds_the_density_along_its_chunk():
         uniforms = {**schema.uniforms(values), "u_time": 0.0, "u_truthChunk": chunk,
                     "u_detailMinimum": noise.detail_minimum}
         textures = {"u_baseNoise": noise.base, "u_detailNoise": noise.detail, "u_weatherMap": noise.weather,
-                    "u_truthMajorant": tex}
-        defines = schema.defines(values)
+                    "u_coverageMajorant": tex}
+        defines = {**schema.defines(values), **TRUTH_MAJORANT.defines()}
         bound = evaluate("chunkMajorant(vec3(ax, ay, az), vec3(bx, by, bz))", includes=["truth/medium.glsl"],
                          uniforms=uniforms, textures=textures, defines=defines,
                          ax=a[:, 0], ay=a[:, 1], az=a[:, 2], bx=b[:, 0], by=b[:, 1], bz=b[:, 2])

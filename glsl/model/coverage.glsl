@@ -15,12 +15,16 @@
 uniform sampler2D u_weatherMap;
 
 // The simulated weather (WEATHER_SIMULATED) moves its clouds with the wind itself: its map is read where it is.
-vec4 weatherAt(vec2 xz) {
+vec2 weatherUv(vec2 xz) {
 #if WEATHER == WEATHER_SIMULATED
-    return textureLod(u_weatherMap, xz / u_coverageScale, 0.0);
+    return xz / u_coverageScale;
 #else
-    return textureLod(u_weatherMap, (xz - windOffset().xz) / u_coverageScale, 0.0);
+    return (xz - windOffset().xz) / u_coverageScale;
 #endif
+}
+
+vec4 weatherAt(vec2 xz) {
+    return textureLod(u_weatherMap, weatherUv(xz), 0.0);
 }
 
 float coverageFromNoise(float n, float coverage) {

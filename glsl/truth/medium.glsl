@@ -2,13 +2,7 @@
 // TRUTH_FIXTURE, a density grid in a box (the analytic and Mitsuba tests' fixtures), and for
 // each a majorant: an upper bound of sigma_t rho along a chunk of a ray, for delta tracking.
 //
-// The clouds' bound, for a chunk of at most one majorant cell's width: the density is
-//   rho = erodeByDetail(saturate(N - (1 - dp)), detail) <= erodeByDetail(dp, detail_min)
-// (N <= 1; erodeByDetail rises with its base and falls with the detail), and the profile
-//   dp = shapedCoverage(coverage(n), h) heightGradient(type, h)
-// is bounded by the largest coverage noise n of the cell's neighbourhood (u_truthMajorant, baked
-// on the host from the weather map: every texel bilinear filtering can reach from the 3x3 cells
-// around it) and by the height profile's largest value over the chunk's heights.
+// The clouds' bound, for a chunk of at most one majorant cell's width: model/density_bound.glsl.
 //
 // Reference: E. Woodcock et al., "Techniques used in the GEM code for Monte Carlo neutronics
 // calculations in reactors", 1965; J. Novak, I. Georgiev, J. Hanika, W. Jarosz, "Monte Carlo
@@ -16,6 +10,7 @@
 
 #include "params.glsl"
 #include "../model/density.glsl"
+#include "../model/density_bound.glsl"
 
 #ifndef TRUTH_FIXTURE
 #define TRUTH_FIXTURE 0
@@ -50,8 +45,6 @@ float chunkMajorant(vec3 a, vec3 b) {
 // "Up" for the environment's two hemispheres.
 vec3 truthUp(vec3 p) { return vec3(0.0, 1.0, 0.0); }
 #else
-uniform sampler2D u_truthMajorant;   // the largest coverage noise over each cell's 3x3 neighbourhood
-
 float truthDensity(vec3 p) {
     return cloudDensity(p);
 }
@@ -62,14 +55,7 @@ vec2 truthSegment(vec3 o, vec3 d, float maxDistance) {
 
 // sigma_t times a bound of rho on the chunk from a to b (|b - a| <= u_truthChunk).
 float chunkMajorant(vec3 a, vec3 b) {
-    float n = texture(u_truthMajorant, (a.xz - windOffset().xz) / u_coverageScale).r;
-    float ha = layerFraction(a), hb = layerFraction(b);
-    // A straight chord dips below its ends' heights by at most its sagitta, l^2 / (8 R).
-    float sag = u_truthChunk * u_truthChunk / (8.0 * u_planetRadius) / (u_cloudTop - u_cloudBottom);
-    float lo = min(ha, hb) - sag, hi = max(ha, hb);
-    float dp = shapedCoverageBound(coverageFromNoise(n, u_coverage), max(lo, 0.0), min(hi, 1.0))
-             * heightGradientBound(lo, hi);
-    return dp > 0.0 ? (u_sigmaS + u_sigmaA) * erodeByDetail(dp, u_detailMinimum) : 0.0;
+    return (u_sigmaS + u_sigmaA) * chunkDensityBound(a, b, u_truthChunk);
 }
 
 vec3 truthUp(vec3 p) { return normalize(p - vec3(0.0, -u_planetRadius, 0.0)); }
