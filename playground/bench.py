@@ -25,7 +25,11 @@ section 4), in the talk's order, each rung adding one optimisation to the last:
 ``space-skipping``
     back at full resolution, without the upscaling: the march crosses the cells of a coarse map of
     upper bounds of the density in one step where they hold no cloud (``space_skipping``,
-    playground/majorant.py).
+    playground/majorant.py);
+``light-volume``
+    the optical depth toward the sun past the light march's first steps read from a few slices
+    through the layer, built once per change of the clouds or the sun (``light_volume``,
+    playground/light_volume.py).
 
 A rung turns on its parameters at the values of the preset (and ``--set``); the
 reference turns them all off. Every rung shares the preset's view, with
@@ -82,6 +86,7 @@ REFERENCE = {
     "render_scale": "full",
     "temporal_upscale": False,
     "space_skipping": False,
+    "light_volume": False,
 }
 
 
@@ -109,6 +114,8 @@ RUNGS: tuple[Rung, ...] = (
     Rung("temporal-upscaling", "one pixel of every 4x4 block per frame, the rest reprojected", sets={"temporal_upscale": True}),
     Rung("space-skipping", "full resolution again; empty cells of a bound map crossed in one step",
          sets={"render_scale": "full", "temporal_upscale": False, "space_skipping": True}),
+    Rung("light-volume", "the sun's optical depth past the first light steps from slices through the layer",
+         sets={"light_volume": True}),
 )
 RUNG_NAMES = tuple(r.name for r in RUNGS)
 

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any, Mapping
 
 import moderngl
 
+from .light_volume import light_volume_defines, light_volume_on, light_volume_pass
 from .majorant import SKIP_MAJORANT, TRUTH_MAJORANT
 from .passes import CLOUD_MODEL_INPUTS, Pass, Size
 from .weather import SimulationPass
@@ -71,7 +72,8 @@ class CloudsPass(Pass):
     """The ray march, into this frame's slot of the temporal window (colour and depth)."""
 
     def extra_defines(self, values: Mapping[str, Any], frame: Frame | None = None) -> dict[str, int]:
-        return {"TEMPORAL_UPSCALE": int(upscaling(values)), "UPSCALE_BLOCK": UPSCALE_BLOCK, **SKIP_MAJORANT.defines()}
+        return {"TEMPORAL_UPSCALE": int(upscaling(values)), "UPSCALE_BLOCK": UPSCALE_BLOCK, **SKIP_MAJORANT.defines(),
+                **light_volume_defines()}
 
     def output(self, renderer: "Renderer", frame: Frame) -> moderngl.Framebuffer:
         return frame.slot.fbo
@@ -177,6 +179,8 @@ def default_passes() -> list[Pass]:
         # The clouds' Beer shadow map from the sun (docs/environment.md).
         Pass("cloud_shadow", "shadow/cloud_shadow.frag", inputs=noise, cached=True,
              size=lambda v: (v["shadow_map_size"],) * 2, enabled=lambda v: v["cloud_shadows"]),
+        # The optical depth toward the sun past the light march's first steps (playground/light_volume.py).
+        light_volume_pass(lambda v: _real_time(v) and light_volume_on(v)),
         # The sky's light on the clouds and the ground, the ground's share under the clouds' shadow.
         Pass("sky_ambient_lut", "atmosphere/sky_ambient_lut.frag", inputs={**scattering, **shadow}, size=(3, 1), cached=True,
              enabled=_atmosphere, filter=moderngl.NEAREST),
@@ -186,7 +190,7 @@ def default_passes() -> list[Pass]:
         CloudsPass("clouds", "render/clouds.frag",
                    inputs={**noise, "u_blueNoiseTexture": "blue_noise", **transmittance, **shadow,
                            "u_skyAmbientLut": "sky_ambient_lut", "u_aerialPerspectiveLut": "aerial_perspective_lut",
-                           "u_coverageMajorant": SKIP_MAJORANT.name},
+                           "u_coverageMajorant": SKIP_MAJORANT.name, "u_lightVolume": "light_volume"},
                    size=Size.RENDER, enabled=_real_time),
         ResolvePass("resolve", "render/resolve.frag", inputs={"u_depth": "depth"}, size=Size.RENDER,
                     enabled=_resolved),

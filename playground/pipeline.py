@@ -50,6 +50,7 @@ import numpy as np
 from . import GLSL_ROOT, bluenoise, clock as sky_clock, schema
 from .errors import PlaygroundError
 from .files import atomic_write
+from .light_volume import light_volume_origin
 from .noise import NoiseTextures
 from .frame import RENDER_SCALES, Frame, Slot as _Slot, default_passes
 from .upscale import block_pixel, clouds_size, frames_to_converge, jitter_index, upscaling
@@ -85,6 +86,7 @@ uniform float u_detailMean;    // its mean (erodes the light march's cheap sampl
 uniform float u_detailMaximum; // its greatest value (bounds the inverted detail's erosion)
 uniform int u_detailFrequency; // Worley cells per tile of its first octave (detail_frequency)
 uniform vec2 u_shadowOrigin;   // the camera's ground point (x, z) snapped to the shadow map's texels [m]
+uniform vec2 u_lightVolumeOrigin; // the light volume's centre (x, z), snapped to its texels [m]
 uniform vec2 u_upscalePixel;   // temporal upscaling: the pixel of each block this frame marches [render px]
 """
 
@@ -441,7 +443,7 @@ class Renderer:
                     "u_upscalePixel": block_pixel(frame),
                     "u_detailMinimum": self._noise.detail_minimum, "u_detailMean": self._noise.detail_mean,
                     "u_detailMaximum": self._noise.detail_maximum, "u_detailFrequency": int(values["detail_frequency"]),
-                    "u_shadowOrigin": shadow_origin(values)}
+                    "u_shadowOrigin": shadow_origin(values), "u_lightVolumeOrigin": light_volume_origin(values)}
         if output is None:
             output = self.target("output", size, 4, "f1")
         textures, versions = self._resources()

@@ -352,6 +352,16 @@ PARAMS: tuple[Param, ...] = (
     _p("light_detail_steps", "int", 1, "march",
        "Steps of the march toward the sun, nearest the sample first, that read the detail noise; the farther ones "
        "erode by its mean (Schneider's cheap light samples).", 0, 32, requires={"skip_empty": (True,)}),
+    _p("light_volume", "bool", False, "march",
+       "Light in one fetch: the optical depth toward the sun past the light march's first light_detail_steps "
+       "steps is read from a few slices through the layer's height over the region around the camera, built "
+       "once per change of the clouds or the sun (off: every lit sample marches all its light steps).",
+       kind="define", requires={"skip_empty": (True,)}),
+    _p("light_volume_size", "int", 128, "march", "Texels per side of each slice of the light volume.", 16, 1024,
+       requires={"light_volume": (True,)}),
+    _p("light_volume_extent", "float", 20000.0, "march",
+       "Half-width of the square region around the camera that the light volume covers (outside it the light "
+       "is marched).", 2000.0, 200000.0, unit="m", log=True, requires={"light_volume": (True,)}),
     _p("empty_step_factor", "float", 2.0, "march",
        "Length of a step through empty space, in primary steps (1: no long steps).", 1.0, 8.0,
        requires={"skip_empty": (True,)}),

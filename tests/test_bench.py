@@ -28,7 +28,7 @@ RUNG_INDEX = {name: i for i, name in enumerate(bench.RUNG_NAMES)}
 def test_the_rungs_are_the_talks_in_its_order():
     assert bench.RUNG_NAMES == ("reference", "early-exit", "skip-low-density", "temporal-aa",
                                 "variable-step", "level-of-detail", "half-resolution", "quarter-resolution",
-                                "temporal-upscaling", "space-skipping")
+                                "temporal-upscaling", "space-skipping", "light-volume")
 
 
 def test_each_rung_turns_on_one_more_optimisation():
@@ -48,8 +48,9 @@ def test_each_rung_turns_on_one_more_optimisation():
         assert last[name] == values[name]
     assert last["render_scale"] == "quarter"
     # The rungs past the talk's at full resolution again, without the upscaling.
-    optimised = rungs[RUNG_INDEX["space-skipping"]][1]
-    assert optimised["render_scale"] == "full" and not optimised["temporal_upscale"] and optimised["space_skipping"]
+    optimised = rungs[RUNG_INDEX["light-volume"]][1]
+    assert optimised["render_scale"] == "full" and not optimised["temporal_upscale"]
+    assert optimised["space_skipping"] and optimised["light_volume"]
 
 
 def test_psnr_and_rmse():
@@ -83,7 +84,7 @@ def test_run_ladder_measures_every_rung_against_the_reference():
     # Temporal upscaling, converged (16 N frames), is the quarter rung's image.
     bounds = {"early-exit": 55.0, "skip-low-density": 50.0, "temporal-aa": 30.0, "variable-step": 30.0,
               "level-of-detail": 30.0, "half-resolution": 25.5, "quarter-resolution": 25.0,
-              "temporal-upscaling": 25.0, "space-skipping": 30.0}
+              "temporal-upscaling": 25.0, "space-skipping": 30.0, "light-volume": 30.0}
     assert {r.rung.name: r.psnr_db > bounds[r.rung.name] for r in results[1:]} == dict.fromkeys(bounds, True), \
         {r.rung.name: round(r.psnr_db, 1) for r in results[1:]}
     # The reference image is the plain reference march, rendered on its own.

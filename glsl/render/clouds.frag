@@ -37,6 +37,7 @@
 #include "lod.glsl"
 #include "../lighting/sunlight.glsl"
 #include "../lighting/light_march.glsl"
+#include "../lighting/light_volume.glsl"
 #include "../lighting/cloud_phase.glsl"
 #include "../lighting/multiple_scattering.glsl"
 #include "../lighting/ambient.glsl"
@@ -177,7 +178,11 @@ void main() {
   #if VIEW == VIEW_PROFILE || VIEW == VIEW_DENSITY
             float tauSun = 0.0;
   #else
+    #if LIGHT_VOLUME
+            float tauSun = rho > 0.0 ? lightOpticalDepth(p, sunDir, lightStepsAt(lod), lod) : 0.0;
+    #else
             float tauSun = rho > 0.0 ? marchOpticalDepth(p, sunDir, true, lightStepsAt(lod), lod) : 0.0;
+    #endif
   #endif
             vec3 source = inScatteredSource(p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc);
             float before = state.a;
