@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any, Mapping
 import moderngl
 import numpy as np
 
-from .majorant import TRUTH_MAJORANT, coverage_majorant  # noqa: F401 (coverage_majorant re-exported)
+from .majorant import TRUTH_MAJORANT
 from .passes import CLOUD_MODEL_INPUTS, Pass, Size
 
 if TYPE_CHECKING:  # pragma: no cover

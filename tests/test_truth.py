@@ -12,8 +12,8 @@ from playground import schema
 from playground.noise import NoiseTextures
 from playground.pipeline import Renderer
 from playground.probe import context, evaluate
-from playground.majorant import TRUTH_MAJORANT
-from playground.truth import Fixture, coverage_majorant
+from playground.majorant import TRUTH_MAJORANT, coverage_majorant
+from playground.truth import Fixture
 
 from march_reference import camera_rays
 from render_helpers import fast_values
