@@ -160,6 +160,8 @@ def _show(value: Any) -> str:
 
 
 _PHASES = ("hg", "two-lobe-hg", "draine", "jendersie-deon")
+#: Weather-map texels a side of one cell of the march's space skipping (playground/majorant.py).
+SPACE_SKIPPING_CELL = 4
 VIEWS = ("final", "coverage", "type", "profile", "density", "transmittance", "single", "multiple", "ambient",
          "atmosphere", "aerial", "shadow", "ground")
 
@@ -349,12 +351,26 @@ PARAMS: tuple[Param, ...] = (
        "Skip low-density samples: cheap density first, detail noise and lighting only where there is cloud, "
        "long steps through empty space and a step back on entering cloud (off: full density and lighting at every step).",
        kind="define"),
+    _p("space_skipping", "bool", False, "march",
+       "Empty space in one step: where a coarse map of upper bounds of the coverage and the height profile's bound "
+       "say a cell of the map holds no cloud along the ray, the march jumps to the cell's boundary (off: long "
+       "steps through all of it).", kind="define", requires={"skip_empty": (True,)}),
     _p("skip_density", "float", 0.02, "march",
        "Skip samples that are at most this dense, judged by the cheap density (an upper bound; 0 skips only empty space).",
        0.0, 1.0, requires={"skip_empty": (True,)}),
     _p("light_detail_steps", "int", 1, "march",
        "Steps of the march toward the sun, nearest the sample first, that read the detail noise; the farther ones "
        "erode by its mean (Schneider's cheap light samples).", 0, 32, requires={"skip_empty": (True,)}),
+    _p("light_volume", "bool", False, "march",
+       "Light in one fetch: the optical depth toward the sun past the light march's first light_detail_steps "
+       "steps is read from a few slices through the layer's height over the region around the camera, built "
+       "once per change of the clouds or the sun (off: every lit sample marches all its light steps).",
+       kind="define", requires={"skip_empty": (True,)}),
+    _p("light_volume_size", "int", 128, "march", "Texels per side of each slice of the light volume.", 16, 1024,
+       requires={"light_volume": (True,)}),
+    _p("light_volume_extent", "float", 20000.0, "march",
+       "Half-width of the square region around the camera that the light volume covers (outside it the light "
+       "is marched).", 2000.0, 200000.0, unit="m", log=True, requires={"light_volume": (True,)}),
     _p("empty_step_factor", "float", 2.0, "march",
        "Length of a step through empty space, in primary steps (1: no long steps).", 1.0, 8.0,
        requires={"skip_empty": (True,)}),
@@ -443,6 +459,10 @@ def override(values: Mapping[str, Any], changes: Mapping[str, Any], where: str) 
 
 def check(values: Mapping[str, Any], where: str) -> None:
     """Constraints between parameters."""
+    if values["space_skipping"] and values["weather_size"] % SPACE_SKIPPING_CELL:
+        raise PlaygroundError(
+            f"{where}: space_skipping needs weather_size={values['weather_size']} to be a multiple of "
+            f"{SPACE_SKIPPING_CELL} (the skipping's cells tile the map)")
     if values["cloud_top"] <= values["cloud_bottom"]:
         raise PlaygroundError(
             f"{where}: cloud_top={_fmt(values['cloud_top'])} must be above cloud_bottom={_fmt(values['cloud_bottom'])}"
