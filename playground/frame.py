@@ -18,7 +18,7 @@ from .light_volume import light_volume_defines, light_volume_on, light_volume_pa
 from .majorant import SKIP_MAJORANT, TRUTH_MAJORANT
 from .passes import CLOUD_MODEL_INPUTS, Pass, Size
 from .weather import SimulationPass
-from .truth import LUMINANCE, path_traced, truth_passes
+from .truth import LUMINANCE, path_traced, traces, truth_passes
 from .upscale import UPSCALE_BLOCK, UpscalePass, upscaling
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -173,7 +173,7 @@ def default_passes() -> list[Pass]:
              inputs={"u_noiseWeather": "noise.weather", "u_simState": "weather_state", "u_paint": "weather.paint"},
              dtype="f1", repeat_x=True, repeat_y=True, schema_defines=("WEATHER",)),
         # Upper bounds of the coverage over coarse cells (playground/majorant.py), rebuilt with the map.
-        TRUTH_MAJORANT.make_pass(path_traced),
+        TRUTH_MAJORANT.make_pass(traces),
         SKIP_MAJORANT.make_pass(_skipping_space),
         # Hillaire's atmosphere (docs/atmosphere.md): each table is rebuilt only when what it reads changes.
         Pass("transmittance_lut", "atmosphere/transmittance_lut.frag", size=(256, 64), cached=True,
