@@ -51,7 +51,7 @@ from . import GLSL_ROOT, bluenoise, clock as sky_clock, schema
 from .errors import PlaygroundError
 from .files import atomic_write
 from .light_volume import light_volume_origin
-from .noise import NoiseTextures
+from .scene_textures import SceneTextures
 from .frame import RENDER_SCALES, Frame, Slot as _Slot, default_passes
 from .upscale import block_pixel, clouds_size, frames_to_converge, jitter_index, upscaling
 from .passes import SAMPLERS as _SAMPLERS, Pass, ProgramStates, check_program, draw
@@ -61,8 +61,6 @@ log = logging.getLogger(__name__)
 
 VERTEX = "common/fullscreen.vert"
 
-#: Side of the tiling blue-noise textures b1, b2, b3 (one texel per render pixel).
-BLUE_NOISE_SIZE = 64
 #: Define parameters that only the present pass reads: changing them keeps the history.
 _PRESENT_DEFINES = ("tone_mapping", "upsample_filter")
 _CAMERA = ("camera_position", "camera_target", "fov")
@@ -165,14 +163,7 @@ class Renderer:
     #: refuse a rebuilt program whose trial draw predicts a frame slower than this (seconds;
     #: None: no trial). The live window sets it, so that a shader edit cannot freeze it.
     frame_limit_s: float | None = None
-    _noise: NoiseTextures | None = None
-    _noise_key: dict | None = None
-    _noise_version: int = 0
-    _blue_noise: moderngl.Texture | None = None
-    #: the painted layer (playground/paint.py): a (size, size, 4) uint8 array, None: nothing painted
-    _paint: np.ndarray | None = None
-    _paint_texture: moderngl.Texture | None = None
-    _paint_version: int = 0
+    _scene: SceneTextures = field(init=False)
     _targets: dict[str, _Target] = field(default_factory=dict)
     _slots: list[_Slot] = field(default_factory=list)
     _depth: moderngl.Texture | None = None
@@ -194,54 +185,21 @@ class Renderer:
         self.programs = ProgramCache(self.ctx, tuple(Path(r) for r in self.roots) + (self.glsl_root,),
                                      virtual={"params.glsl": params_glsl()}, validate=self.validate)
         self._states = ProgramStates(self.ctx)
+        self._scene = SceneTextures(self.ctx)
 
     def pass_named(self, name: str) -> Pass:
         return next(p for p in self.passes if p.name == name)
 
     # -- resources ------------------------------------------------------------------------------
-    def _prepare_noise(self, values: Mapping[str, Any]) -> None:
-        key = schema.bake_key(values)
-        if key != self._noise_key:
-            if self._noise is not None:
-                self._noise.release()
-            self._noise = NoiseTextures.create(self.ctx, values)
-            self._noise_key = key
-            self._noise_version += 1
-        if self._blue_noise is None:
-            b = bluenoise.blue_noise_textures(BLUE_NOISE_SIZE, 3)  # b1, b2, b3
-            tex = self.ctx.texture((BLUE_NOISE_SIZE, BLUE_NOISE_SIZE), 3,
-                                   np.ascontiguousarray(np.moveaxis(b, 0, -1)).tobytes(), dtype="f4")
-            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            tex.repeat_x = tex.repeat_y = True
-            self._blue_noise = tex
-
     def set_paint(self, layer: np.ndarray | None) -> None:
         """Paint coverage and type onto the weather map (a layer of :mod:`playground.paint`; None: none).
         The array is copied: a later change of it needs another call."""
-        self._paint = None if layer is None else np.ascontiguousarray(layer, np.uint8).copy()
-        if self._paint_texture is not None:
-            self._paint_texture.release()
-            self._paint_texture = None
-        self._paint_version += 1
+        self._scene.set_paint(layer)
 
-    def _paint_layer(self) -> moderngl.Texture:
-        if self._paint_texture is None:
-            from .paint import neutral
-
-            layer = self._paint if self._paint is not None else neutral(1)
-            tex = self.ctx.texture(layer.shape[1::-1], 4, layer.tobytes())
-            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            tex.repeat_x = tex.repeat_y = True
-            self._paint_texture = tex
-        return self._paint_texture
-
-    def _resources(self) -> tuple[dict[str, Any], dict[str, int]]:
-        textures = {"noise.base": self._noise.base, "noise.detail": self._noise.detail,
-                    "noise.weather": self._noise.weather, "noise.curl": self._noise.curl,
-                    "blue_noise": self._blue_noise}
-        versions = {name: self._noise_version for name in textures}
-        textures["weather.paint"], versions["weather.paint"] = self._paint_layer(), self._paint_version
-        return textures, versions
+    @property
+    def paint(self) -> np.ndarray | None:
+        """The painted layer the frames use (None: nothing painted)."""
+        return self._scene.paint
 
     def _empty_texture(self) -> moderngl.Texture:
         """A 1x1 texture of zeros: what a pass left out of the frame gives the passes that read it."""
@@ -431,7 +389,8 @@ class Renderer:
         if not math.isfinite(time):
             raise PlaygroundError(f"time {time}: expected a finite number of seconds")
         values = sky_clock.resolve(values, time)  # the layer from the air, the sun from the clock
-        self._prepare_noise(values)
+        self._scene.prepare(values)
+        noise = self._scene.noise
         scale = RENDER_SCALES[values["render_scale"]]
         n = int(values["taa_frames"])
         k = int(frame) % n  # the slot of the window
@@ -441,12 +400,12 @@ class Renderer:
         builtins = {"u_time": float(time), "u_frame": int(frame), "u_resolution": (float(width), float(height)),
                     "u_renderScale": float(scale), "u_taaFrames": n, "u_taaIndex": jitter, "u_pixelJitter": offset,
                     "u_upscalePixel": block_pixel(frame),
-                    "u_detailMinimum": self._noise.detail_minimum, "u_detailMean": self._noise.detail_mean,
-                    "u_detailMaximum": self._noise.detail_maximum, "u_detailFrequency": int(values["detail_frequency"]),
+                    "u_detailMinimum": noise.detail_minimum, "u_detailMean": noise.detail_mean,
+                    "u_detailMaximum": noise.detail_maximum, "u_detailFrequency": int(values["detail_frequency"]),
                     "u_shadowOrigin": shadow_origin(values), "u_lightVolumeOrigin": light_volume_origin(values)}
         if output is None:
             output = self.target("output", size, 4, "f1")
-        textures, versions = self._resources()
+        textures, versions = self._scene.published()
         state = Frame(values, tuple(size), rsize, {**schema.uniforms(values), **builtins}, output, textures, versions)
         self._advance_window(values, state, k)
         self.jitter = (jitter, offset)
@@ -626,16 +585,7 @@ class Renderer:
             p.release()
         self._release_window()
         self._history_key = self._camera = self._last = None
-        if self._blue_noise is not None:
-            self._blue_noise.release()
-            self._blue_noise = None
-        if self._paint_texture is not None:
-            self._paint_texture.release()
-            self._paint_texture = None
-        if self._noise is not None:
-            self._noise.release()
-            self._noise = None
-            self._noise_key = None
+        self._scene.release()
         self.programs.clear()
 
 

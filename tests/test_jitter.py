@@ -17,7 +17,8 @@ import pytest
 
 from playground import bluenoise, schema
 from playground.noise import NoiseTextures
-from playground.pipeline import BLUE_NOISE_SIZE, Renderer, pixel_offsets
+from playground.pipeline import Renderer, pixel_offsets
+from playground.scene_textures import BLUE_NOISE_SIZE
 from playground.probe import context, evaluate
 
 from render_helpers import fast_values

@@ -43,7 +43,7 @@ def reference(app, mode: str, frames: int, *, seed: int = 0, read: str = "rgba8"
 
     size = app.framebuffer_size()
     ref = Renderer(app.ctx)
-    ref.set_paint(app.renderer._paint)
+    ref.set_paint(app.renderer.paint)
     ref.pass_named("truth").seed = seed
     values = {**app.values, "render_mode": mode}
     try:
