@@ -56,6 +56,16 @@ def ctx(ctx_session: moderngl.Context) -> Iterator[moderngl.Context]:
 
 
 @pytest.fixture
+def fresh():
+    """A renderer of its own on the shared context, so that no other test's history is in its window."""
+    from playground.pipeline import Renderer
+
+    r = Renderer(context())
+    yield r
+    r.release()
+
+
+@pytest.fixture
 def probe(ctx: moderngl.Context) -> Callable[..., np.ndarray]:
     """``playground.probe.evaluate`` on the checked context: ``probe(expression, includes=..., **inputs)``."""
 

@@ -21,14 +21,6 @@ from render_helpers import fast_values
 SIZE = (48, 27)
 
 
-@pytest.fixture
-def fresh():
-    """A renderer of its own, so that no other test's history is in its window."""
-    r = Renderer(context())
-    yield r
-    r.release()
-
-
 @pytest.mark.parametrize("n", range(1, 9))
 def test_per_frame_pixel_offsets_are_the_n_rooks_offsets(fresh, n):
     values = fast_values(taa_frames=n, max_steps=16)

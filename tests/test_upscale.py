@@ -7,6 +7,7 @@ Frames are 48x27 with short marches.
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from playground import schema
@@ -20,14 +21,7 @@ from render_helpers import fast_values
 SIZE = (48, 27)
 
 
-@pytest.fixture
-def fresh():
-    r = Renderer(context())
-    yield r
-    r.release()
-
-
-def full_render(values: dict) -> "np.ndarray":
+def full_render(values: dict) -> np.ndarray:
     """The converged image of every pixel marched, by a renderer of its own."""
     r = Renderer(context())
     try:
