@@ -221,8 +221,7 @@ class SimulationPass(Pass):
         bucket = step // BUCKET_STEPS
         if bucket in self._buckets:
             return
-        size = self._tex[self._current].size
-        state = np.frombuffer(self._tex[self._current].read(), np.float32).reshape(size[1], size[0], 4).copy()
+        state = self.state()
         self._buckets[bucket] = state
         cached_array("weather-state", self._cache_params(bucket), lambda: state)
 
