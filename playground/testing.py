@@ -213,7 +213,9 @@ def render_image(renderer, preset: str | Path | None = None, *, size: tuple[int,
     chosen = schema.override(presets.values_for(preset), dict(values or {}), "playground_render")
     renderer.reset_history()
     if converged:
-        renderer.render_converged(chosen, size, time=time)
+        from .still import render_still
+
+        render_still(renderer, chosen, size, time=time)
     else:
         renderer.render(chosen, size, time=time)
     return renderer.read() if target is None else renderer.read_float(target)

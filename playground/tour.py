@@ -149,13 +149,14 @@ def render_chapters(chapters: list[Chapter], out_dir: str | Path, size: tuple[in
     """Each chapter's converged picture as ``out_dir/NN-slug.png``, headless, through one renderer."""
     from .gl import headless_context
     from .pipeline import Renderer, save_png
+    from .still import render_still
 
     out_dir = Path(out_dir)
     written = []
     with headless_context(backend) as ctx:
         renderer = Renderer(ctx)
         for chapter in chapters:
-            renderer.render_converged(chapter.values, size)
+            render_still(renderer, chapter.values, size)  # as 'playground render' renders a still
             written.append(save_png(renderer.read(), out_dir / f"{chapter.file_stem}.png"))
         renderer.release()
     return written
