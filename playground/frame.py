@@ -29,6 +29,8 @@ RENDER_SCALES = {"full": 1, "half": 2, "quarter": 4}
 #: Full-resolution sizes of the view's atmosphere tables, divided by ``table_scale`` (RENDER_SCALES).
 SKY_VIEW_SIZE = (192, 108)
 AERIAL_PERSPECTIVE_SIZE = (1024, 32)  # 32 slices of 32x32 froxels; a smaller table keeps the 32 slices
+#: The views that show what lies behind the clouds, or a term of it: the background pass runs in them.
+BACKGROUND_VIEWS = ("final", "atmosphere", "aerial", "ground", "shadow")
 #: Most frames of the temporal window (``taa_frames``); resolve.frag holds as many slots.
 MAX_TAA_FRAMES = 8
 
@@ -109,7 +111,7 @@ class ResolvePass(Pass):
 
 
 class PresentPass(Pass):
-    """Into the caller's output: the upsample, the sky, exposure, tone mapping, sRGB; in the split and
+    """Into the caller's output: the upsample, the clouds over the background, exposure, tone mapping, sRGB; in the split and
     difference views, the truth beside the real-time image (glsl/render/truth_display.glsl)."""
 
     def extra_defines(self, values: Mapping[str, Any], frame: Frame | None = None) -> dict[str, int]:
@@ -117,7 +119,7 @@ class PresentPass(Pass):
         # A float output (--out FILE.npy) receives linear radiance: no exposure, tone mapping or sRGB.
         linear = frame is not None and frame.output.color_attachments[0].dtype == "f4"
         mode = values["render_mode"]
-        return {"UPSAMPLE": int(upsample), "LINEAR_OUTPUT": int(linear),
+        return {"UPSAMPLE": int(upsample), "LINEAR_OUTPUT": int(linear), "BACKGROUND": int(_background(values)),
                 "SPLIT_VIEW": int(mode == "split"), "DIFFERENCE_VIEW": int(mode == "difference")}
 
     def extra_uniforms(self, renderer: "Renderer", frame: Frame, first_unit: int) -> dict[str, Any]:
@@ -125,6 +127,10 @@ class PresentPass(Pass):
 
     def output(self, renderer: "Renderer", frame: Frame) -> moderngl.Framebuffer:
         return frame.output
+
+
+def _background(values: Mapping[str, Any]) -> bool:
+    return values["view"] in BACKGROUND_VIEWS
 
 
 def _simulated(values: Mapping[str, Any]) -> bool:
@@ -159,7 +165,7 @@ def _upscaled(values: Mapping[str, Any]) -> bool:
 def default_passes() -> list[Pass]:
     """The frame, in order: the atmosphere's look-up tables (cached), the cloud shadow map, the
     aerial-perspective volume, clouds and resolve (real-time), truth and its mean (path-traced), or
-    both (split, difference), present."""
+    both (split, difference), the background (cached), present."""
     noise = CLOUD_MODEL_INPUTS
     transmittance = {"u_transmittanceLut": "transmittance_lut"}
     scattering = {**transmittance, "u_multiScatteringLut": "multiscattering_lut"}
@@ -207,9 +213,13 @@ def default_passes() -> list[Pass]:
         # Or the path-traced truth of the same clouds (playground/truth.py): in the resolve's place, or
         # beside it (render_mode split or difference: both branches in one frame, composed by present).
         *truth_passes(),
+        # What lies behind the clouds (the sky, the ground through the air) at the output's size, cached:
+        # a still view evaluates it once. Float32: the sun's disc overflows a half float.
+        Pass("background", "render/background.frag",
+             inputs={**shadow, **transmittance, "u_skyViewLut": "sky_view_lut", "u_skyAmbientLut": "sky_ambient_lut",
+                     "u_aerialPerspectiveLut": "aerial_perspective_lut"},
+             size=Size.OUTPUT, cached=True, enabled=_background, filter=moderngl.NEAREST),
         PresentPass("present", "render/present.frag",
-                    inputs={"u_clouds": "resolve", "u_truth": "truth_mean", **shadow, **transmittance,
-                            "u_skyViewLut": "sky_view_lut", "u_skyAmbientLut": "sky_ambient_lut",
-                            "u_aerialPerspectiveLut": "aerial_perspective_lut"},
+                    inputs={"u_clouds": "resolve", "u_truth": "truth_mean", "u_background": "background"},
                     size=Size.OUTPUT, dtype="f1"),
     ]

@@ -15,10 +15,14 @@ then:
     the unified temporal anti-aliasing (``glsl/render/resolve.frag``): the mean
     of the window's last N frames, each weighted 1/N, with earlier frames
     reprojected when the camera moved;
+``background``
+    what lies behind the clouds, the sky or the ground through the air, at the
+    output resolution (``glsl/render/background.frag``; cached: a still view
+    evaluates it once);
 ``present``
-    the upsample to the output resolution, the sky behind the clouds, exposure,
-    tone mapping and sRGB encoding (``glsl/render/present.frag``), into the
-    output (an RGBA8 target headless, the window's framebuffer live).
+    the upsample to the output resolution, the clouds over the background,
+    exposure, tone mapping and sRGB encoding (``glsl/render/present.frag``), into
+    the output (an RGBA8 target headless, the window's framebuffer live).
 
 Look-up tables are passes declared ``cached``: they run again only when what
 they read changed. A new term is a GLSL file and one :class:`~playground.passes.Pass`

@@ -456,6 +456,48 @@ def test_the_look_up_tables_are_rebuilt_only_when_what_they_read_changes():
     assert ran(runs_after(r, across, time=5.0)) == {"cloud_shadow", "aerial_perspective_lut", "sky_ambient_lut"}
 
 
+def _background(r, values, time: float = 0.0, frame: int = 0) -> tuple[int, np.ndarray]:
+    """(times the background pass ran for one more frame, its L0 after it)."""
+    before = r.pass_named("background").runs
+    r.render(values, (16, 16), time=time, frame=frame)
+    return r.pass_named("background").runs - before, r.read_float("background")[..., :3]
+
+
+def test_the_background_is_rendered_again_when_what_it_reads_changes_and_only_then(fresh):
+    """The cached background (the sky, the ground through the air) against the same pass evaluated
+    afresh every frame by a renderer of its own: after each change of the camera, the sun, its
+    intensity, a ground parameter or the time (the wind moves the clouds' shadow), the cached L0 must
+    be the fresh one and differ from the last (so the change shows); a still view's later frames must
+    not run it. Measured: cached against fresh 0 every time, the changes 0.07 to 0.32.
+    Planted: the background's key without its uniforms leaves L0 stale after the sun's
+    intensity changed by 0.29 (the whole change; the camera, the sun and the ground still rerun it
+    through the tables they change); without its inputs' versions, stale after the wind by 0.069
+    (the whole change); Pass.needs_run always True runs it on the still frames."""
+    reference = fresh
+    reference.pass_named("background").cached = False
+    r = renderer()
+    base = fast_values(coverage=0.6, wind_speed=40.0, shadow_map_size=16, sun_elevation=35.0,
+                       camera_position=(0.0, 1500.0, 0.0), camera_target=(0.0, 900.0, -3000.0))
+    _background(r, base)
+    runs, last = _background(r, base)
+    assert runs == 0
+    assert [_background(r, base, frame=k)[0] for k in (1, 2, 3)] == [0, 0, 0]  # a still view's next frames
+    # Each change on top of the last; the sun's intensity is read by no table the background reads.
+    changes = [("camera", {"camera_position": (300.0, 1400.0, 0.0)}, 0.0), ("sun", {"sun_elevation": 15.0}, 0.0),
+               ("sun intensity", {"sun_intensity": 8.0}, 0.0), ("ground", {"ground_albedo": (0.3, 0.2, 0.1)}, 0.0),
+               ("wind", {}, 60.0)]
+    values = base
+    for what, change, time in changes:
+        values = schema.override(values, change, "test")
+        runs, got = _background(r, values, time)
+        _, want = _background(reference, values, time)
+        scale = np.abs(want).max()
+        assert runs == 1, what
+        assert np.abs(want - last).max() > 1e-3 * scale, what  # the change shows in L0
+        assert np.abs(got - want).max() <= 1e-6 * scale, (what, np.abs(got - want).max(), np.abs(want - last).max())
+        last = got
+
+
 # ---- the environment's parameters on the command line --------------------------------------------------
 
 #: A value each parameter of the two groups must refuse, written from its physical sense rather

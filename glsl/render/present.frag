@@ -1,21 +1,20 @@
 #version 330 core
-// The present pass: what is behind the clouds, the clouds over it, the air in
-// front of both, then exposure, tone mapping and the sRGB encoding, at the output
-// resolution. A clouds pass at half or quarter resolution is upsampled here
-// (render/upsample.glsl); the sky and the ground are evaluated per output pixel,
-// so they stay sharp at any render scale.
+// The present pass: the clouds over what is behind them, the air in front of both,
+// then exposure, tone mapping and the sRGB encoding, at the output resolution. A
+// clouds pass at half or quarter resolution is upsampled here (render/upsample.glsl).
 //
-// Behind the clouds, L0: the sky (the sky-view LUT and the sun's disc, which hold
-// the whole air along the ray), or the ground (lighting/ground.glsl) seen through
-// the air to it, T_air L_ground + S_air. Over it the clouds, whose light the clouds
-// pass has already carried through the air in front of them (aerial perspective
-// at the cloud's depth):
+// Behind the clouds, L0: the background pass's (render/background.frag, cached: the
+// sky, or the ground seen through the air to it, evaluated per output pixel, so it
+// stays sharp at any render scale), one fetch per pixel. Over it the clouds, whose
+// light the clouds pass has already carried through the air in front of them
+// (aerial perspective at the cloud's depth):
 //
 //   L = Tr_c L0 + L_c'
 //
-// T_air, S_air: the aerial-perspective volume.
 // Debug views of a term's radiance skip the sky; views of a value in [0, 1]
-// (maps, profile, density, transmittance, shadow) show it as it is.
+// (maps, profile, density, transmittance, shadow) show it as it is; the views of
+// a term of the background (atmosphere, aerial, ground, shadow) take it from the
+// background pass, which gives that term in those views.
 // With render_mode split or difference the truth is composed beside the clouds
 // (render/truth_display.glsl): the difference view compares the final image and
 // the radiance views (single, multiple, ambient).
@@ -24,15 +23,12 @@
 // Rendering Technique", EGSR 2020, sections 5.3-5.4; docs/environment.md.
 
 #include "params.glsl"
-#include "camera.glsl"
 #include "upsample.glsl"
-#include "../lighting/ground.glsl"
-#include "../atmosphere/background.glsl"
-#include "../atmosphere/aerial_perspective.glsl"
 #include "../common/tone_mapping.glsl"
 #include "truth_display.glsl"
 
 uniform sampler2D u_clouds;      // the resolved window at the render resolution
+uniform sampler2D u_background;  // L0 at the output resolution (render/background.frag)
 
 out vec4 o_color;
 
@@ -68,71 +64,30 @@ vec4 cloudsAt(vec2 fragCoord) {
 #endif
 }
 
-// The air between the camera and distance d along the ray of uv: (in-scattered radiance, transmittance).
-vec4 airTo(vec2 uv, float d) {
-#if ATMOSPHERE
-    vec4 ap = aerialPerspective(uv, d);
-    return vec4(ap.rgb * sunRadiance(), ap.a);
-#else
-    return vec4(0.0, 0.0, 0.0, 1.0);
-#endif
-}
-
-// The air between the camera and the ground at distance t along rd. Within the aerial-perspective
-// volume, its table (with light shafts); beyond it, the whole ray to the ground: its light from the
-// sky-view table (which integrates down to the ground) and its transmittance as the ratio of two
-// upward rays' in the transmittance table (Bruneton 2017), blended over the volume's last fifth.
-vec4 airToGround(vec2 uv, vec3 ro, vec3 rd, float t) {
-    vec4 near = airTo(uv, t);
-#if ATMOSPHERE
-    float far = smoothstep(0.8, 1.0, t / u_aerialPerspectiveDistance);
-    if (far > 0.0) {
-        vec3 g = ro + rd * t;
-        vec3 up = atmosphereTransmittance(altitude(ro), dot(upAt(ro), -rd));
-        vec3 down = atmosphereTransmittance(altitude(g), dot(upAt(g), -rd));
-        vec3 transmittance = clamp(down / max(up, vec3(1e-6)), 0.0, 1.0);
-        vec4 whole = vec4(skyViewRadiance(rd) * sunRadiance(), dot(transmittance, vec3(1.0 / 3.0)));
-        return mix(near, whole, far);
-    }
-#endif
-    return near;
-}
-
 void main() {
-    vec2 uv = gl_FragCoord.xy / u_resolution;
     vec4 clouds = cloudsAt(gl_FragCoord.xy);
 #if SPLIT_VIEW
     if (inTruthHalf(gl_FragCoord.xy)) clouds = truthAt(gl_FragCoord.xy);  // composed as the clouds are
 #endif
-    vec3 ro = u_cameraPosition, rd = cameraRay(uv), sunDir = sunDirection();
-    float tGround = groundDistance(ro, rd);
-    vec3 pGround = ro + rd * max(tGround, 0.0);
-#if VIEW == VIEW_FINAL || VIEW == VIEW_AERIAL
-    // Branches, not selects: a software rasteriser skips a branch that no pixel of its group takes,
-    // so the sky's pixels pay nothing for the ground and the ground's nothing for the sky.
-    vec4 airGround = vec4(0.0, 0.0, 0.0, 1.0);
-    if (tGround > 0.0) airGround = airToGround(uv, ro, rd, tGround);
+// BACKGROUND (set by the pipeline): 1 in the views that show the background or a term of it.
+#if BACKGROUND
+    vec3 behind = texelFetch(u_background, ivec2(gl_FragCoord.xy), 0).rgb;
 #endif
 #if VIEW == VIEW_FINAL
-    vec3 behind;
-    if (tGround > 0.0) behind = groundRadiance(pGround, sunDir) * airGround.a + airGround.rgb;
-    else behind = backgroundRadiance(rd);
   #if DIFFERENCE_VIEW
     vec4 truth = truthAt(gl_FragCoord.xy);
     o_color = vec4(differenceDisplayed(truth.a * behind + truth.rgb - (clouds.a * behind + clouds.rgb)), 1.0);
   #else
     o_color = vec4(displayed(clouds.a * behind + clouds.rgb), 1.0);
   #endif
-#elif VIEW == VIEW_ATMOSPHERE
-    o_color = vec4(displayed(backgroundRadiance(rd)), 1.0);
+#elif VIEW == VIEW_ATMOSPHERE || VIEW == VIEW_GROUND
+    o_color = vec4(displayed(behind), 1.0);
 #elif VIEW == VIEW_AERIAL
     // What the air adds in front of what is seen: before the clouds (the clouds pass's rgb in this
-    // view), and before the ground where the clouds let it through.
-    o_color = vec4(displayed(clouds.rgb + (tGround > 0.0 ? clouds.a * airGround.rgb : vec3(0.0))), 1.0);
-#elif VIEW == VIEW_GROUND
-    o_color = vec4(displayed(tGround > 0.0 ? groundRadiance(pGround, sunDir) : vec3(0.0)), 1.0);
+    // view), and before the ground (the background, 0 over the sky) where the clouds let it through.
+    o_color = vec4(displayed(clouds.rgb + clouds.a * behind), 1.0);
 #elif VIEW == VIEW_SHADOW
-    o_color = vec4(vec3(tGround > 0.0 ? cloudShadow(pGround) : 0.0), 1.0);
+    o_color = vec4(behind, 1.0);
 #elif VIEW == VIEW_SINGLE || VIEW == VIEW_MULTIPLE || VIEW == VIEW_AMBIENT
   #if DIFFERENCE_VIEW
     o_color = vec4(differenceDisplayed(truthAt(gl_FragCoord.xy).rgb - clouds.rgb), 1.0);
