@@ -466,7 +466,7 @@ def _background(r, values, time: float = 0.0, frame: int = 0) -> tuple[int, np.n
 def test_the_background_is_rendered_again_when_what_it_reads_changes_and_only_then(fresh):
     """The cached background (the sky, the ground through the air) against the same pass evaluated
     afresh every frame by a renderer of its own: after each change of the camera, the sun, its
-    intensity, a ground parameter or the time (the wind moves the clouds' shadow), the cached L0 must
+    intensity, a ground parameter, the air or the time (the wind moves the clouds' shadow), the cached L0 must
     be the fresh one and differ from the last (so the change shows); a still view's later frames must
     not run it. Measured: cached against fresh 0 every time, the changes 0.07 to 0.32.
     Planted: the background's key without its uniforms leaves L0 stale after the sun's
@@ -485,7 +485,7 @@ def test_the_background_is_rendered_again_when_what_it_reads_changes_and_only_th
     # Each change on top of the last; the sun's intensity is read by no table the background reads.
     changes = [("camera", {"camera_position": (300.0, 1400.0, 0.0)}, 0.0), ("sun", {"sun_elevation": 15.0}, 0.0),
                ("sun intensity", {"sun_intensity": 8.0}, 0.0), ("ground", {"ground_albedo": (0.3, 0.2, 0.1)}, 0.0),
-               ("wind", {}, 60.0)]
+               ("air", {"rayleigh_scattering": (6.0, 13.0, 30.0)}, 0.0), ("wind", {}, 60.0)]
     values = base
     for what, change, time in changes:
         values = schema.override(values, change, "test")
