@@ -111,8 +111,8 @@ class ResolvePass(Pass):
 
 
 class PresentPass(Pass):
-    """Into the caller's output: the upsample, the clouds over the background, exposure, tone mapping, sRGB; in the split and
-    difference views, the truth beside the real-time image (glsl/render/truth_display.glsl)."""
+    """Into the caller's output: the upsample, the clouds over the background, exposure, tone mapping, sRGB;
+    in the split and difference views, the truth beside the real-time image (glsl/render/truth_display.glsl)."""
 
     def extra_defines(self, values: Mapping[str, Any], frame: Frame | None = None) -> dict[str, int]:
         upsample = not path_traced(values) and RENDER_SCALES[values["render_scale"]] > 1
