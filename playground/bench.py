@@ -36,12 +36,25 @@ reference turns them all off. Every rung shares the preset's view, with
 ``max_distance`` capped where needed so that the reference's 9 m steps reach the
 end of every ray within ``max_steps``, and ``max_steps`` set to that many.
 
-For each rung the table gives the time of one frame (clouds, resolve and present
-passes; the median of the timed frames after warm-up; with the N-frame window, the
-cost of one frame) and the error of its converged image (the window after N
-frames) against the reference's image: RMSE and PSNR of the tone-mapped 8-bit
-image, in [0, 1]. The timed frames go round the rungs, one frame of each at a
-time, so that other work on the machine slows all rungs alike (see run_ladder).
+For each rung the table gives the time of one frame of a still view (the median of the
+timed frames after warm-up; with the N-frame window, the cost of one frame), the error of
+its converged image (the window after N frames) against the reference's image (RMSE and
+PSNR of the tone-mapped 8-bit image, in [0, 1]), and with ``--truth-spp`` the error of its
+clouds' light against the path-traced truth of the same view (below). The timed frames go
+round the rungs, one frame of each at a time, so that other work on the machine slows all
+rungs alike; each rung has a renderer of its own, so its cached passes (the atmosphere's
+tables, the cloud shadow map) are built in its warm-up and kept, as in a window whose view
+is still. One renderer for all rungs rebuilt them at every frame, since their programs
+differ by the rungs' defines: at quarter resolution that timed 218 ms a frame, of which the
+clouds, resolve and present passes took 40 (see run_ladder).
+
+The error against the truth (``truth`` column, playground/compare.py): the truth is traced
+once at a quarter of each side (160x90 for 640x360) with ``--truth-spp`` samples and kept
+in the truth cache; each rung's clouds' light before the air (``view = cloud-light``, the
+window's mean in linear radiance) is averaged down to that size, and the column gives the
+relative RMSE of the luminance's block means over the blocks with cloud (blocks a tenth
+of the width: 16x16 at 160x90), as compare's ``final`` term. The reference's own error
+is that of the lighting model, which no rung can go below.
 
 The time of a frame is the GPU's. Where the driver's timer queries measure whole
 passes it is theirs. Mesa's llvmpipe (a software rasteriser: its "GPU" is the
@@ -167,15 +180,21 @@ class RungResult:
     rmse: float = 0.0
     psnr_db: float = math.inf
     speedup: float = 1.0
+    #: the clouds' light before the air, linear (h, w, 4) at the render size (with a truth only)
+    cloud_light: np.ndarray | None = None
+    #: relative RMSE of block-mean luminance against the path-traced truth (nan: not measured)
+    truth_error: float = math.nan
 
     def row(self) -> dict[str, Any]:
-        """The JSON row: rung, step_size [m], ms, speedup, psnr_db (null for the reference)."""
+        """The JSON row: rung, step_size [m], ms, speedup, psnr_db (null for the reference),
+        truth_error (null where not measured)."""
         return {
             "rung": self.rung.name,
             "step_size": float(self.values["step_size"]),
             "ms": round(self.ms, 4),
             "speedup": round(self.speedup, 2),
             "psnr_db": None if math.isinf(self.psnr_db) else round(self.psnr_db, 2),
+            "truth_error": None if math.isnan(self.truth_error) else round(self.truth_error, 4),
         }
 
 
@@ -202,18 +221,17 @@ def time_frame(renderer, values: Mapping[str, Any], size: tuple[int, int], frame
 
 
 def run_ladder(ctx, values: Mapping[str, Any], size: tuple[int, int], frames: int = 5,
-               progress: Callable[[str], None] | None = None) -> list[RungResult]:
-    """Time every rung and measure its converged image against the reference's.
+               progress: Callable[[str], None] | None = None, truth_spp: int = 0,
+               truth_cache: Path | None = None) -> list[RungResult]:
+    """Time every rung and measure its converged image against the reference's (and, with
+    ``truth_spp``, its clouds' light against the path-traced truth).
 
-    One renderer serves all rungs, so they share the noise textures (and so the
-    CPU's caches, on a software rasteriser) and each keeps its compiled programs.
-    Each rung is warmed up first: its first frame compiles its programs, and a fast
-    rung (under half a second a frame) takes two more. The timed frames then go
-    round the rungs, one frame of each per round, so that a machine whose speed
-    varies (other work on its cores) slows every rung alike. Changing rung resets the
-    window, which leaves a frame's cost as it is: the clouds pass does not depend on
-    the history. Last, each rung renders a whole window (N frames) on its own: its
-    converged image.
+    Each rung has a renderer of its own: its cached passes are built in its warm-up and
+    kept, as at a still view. Each rung is warmed up first: its first frame compiles its
+    programs and builds its tables, and a fast rung (under half a second a frame) takes two
+    more. The timed frames then go round the rungs, one frame of each per round, so that a
+    machine whose speed varies (other work on its cores) slows every rung alike. Last, each
+    rung renders a whole window (N frames): its converged image.
     """
     from .pipeline import Renderer
 
@@ -222,18 +240,19 @@ def run_ladder(ctx, values: Mapping[str, Any], size: tuple[int, int], frames: in
     use_queries = queries_time_whole_passes(ctx)
     tick = progress or (lambda name: None)
     rungs = ladder(values)
-    renderer = Renderer(ctx, measure=True)
+    renderers: list = []
     counts = [0] * len(rungs)
     timed: list[list[tuple[float, float]]] = [[] for _ in rungs]
 
-    def one(i: int) -> tuple[float, float]:
-        result = time_frame(renderer, rungs[i][1], size, counts[i])
+    def one(i: int, changes: Mapping[str, Any] | None = None) -> tuple[float, float]:
+        result = time_frame(renderers[i], {**rungs[i][1], **(changes or {})}, size, counts[i])
         counts[i] += 1
         tick(rungs[i][0].name)
         return result
 
     try:
         for i in range(len(rungs)):
+            renderers.append(Renderer(ctx, measure=True))
             wall, _ = one(i)
             for _ in range(2 if wall < 500.0 else 0):
                 one(i)
@@ -242,15 +261,23 @@ def run_ladder(ctx, values: Mapping[str, Any], size: tuple[int, int], frames: in
                 timed[i].append(one(i))
         results = []
         for i, (rung, rung_values) in enumerate(rungs):
-            renderer.reset_history()
+            renderers[i].reset_history()
             for _ in range(frames_to_converge(rung_values)):
                 one(i)
             wall_ms = statistics.median(w for w, _ in timed[i])
             query_ms = statistics.median(q for _, q in timed[i])
             results.append(RungResult(rung, rung_values, query_ms if use_queries else wall_ms, wall_ms, query_ms,
-                                      renderer.read()))
+                                      renderers[i].read()))
+            if truth_spp:
+                renderers[i].reset_history()
+                for _ in range(frames_to_converge(rung_values)):
+                    one(i, {"view": "cloud-light"})
+                results[-1].cloud_light = renderers[i].read_float("resolved")
+        if truth_spp:
+            measure_truth(renderers[0], results, size, truth_spp, truth_cache)
     finally:
-        renderer.release()
+        for r in renderers:
+            r.release()
     reference = results[0]
     for r in results:
         r.rmse = rmse(r.image, reference.image)
@@ -259,9 +286,40 @@ def run_ladder(ctx, values: Mapping[str, Any], size: tuple[int, int], frames: in
     return results
 
 
+#: The truth is traced at the bench's size divided by this along each side.
+TRUTH_DIVISOR = 4
+#: Blocks of the truth's error: its width divided by this (16x16 pixels at 160x90).
+TRUTH_BLOCKS_ACROSS = 10
+
+
+def truth_size(size: tuple[int, int]) -> tuple[int, int]:
+    return (max(size[0] // TRUTH_DIVISOR, 1), max(size[1] // TRUTH_DIVISOR, 1))
+
+
+def measure_truth(renderer, results: list[RungResult], size: tuple[int, int], spp: int,
+                  cache_dir: Path | None) -> None:
+    """Each rung's ``truth_error``: its clouds' light, averaged down to the truth's size, against
+    the truth traced there (compare's ``final`` term)."""
+    from .compare import block_means, cached_truth_halves, cloud_blocks, errors
+
+    tsize = truth_size(size)
+    block = max(tsize[0] // TRUTH_BLOCKS_ACROSS, 1)
+    halves, _ = cached_truth_halves(renderer, results[0].values, tsize, spp, cache_dir)
+    halves = halves["final"]
+    truth = 0.5 * (halves[0] + halves[1])
+    for r in results:
+        factor = max(r.cloud_light.shape[1] // tsize[0], 1)
+        light = block_means(r.cloud_light, factor) if factor > 1 else r.cloud_light
+        h, w = min(light.shape[0], truth.shape[0]), min(light.shape[1], truth.shape[1])
+        light = light[:h, :w]
+        cloud = cloud_blocks(light[..., 3], block)
+        row = errors("final", light[..., :3], truth[:h, :w], cloud, (halves[0][:h, :w], halves[1][:h, :w]), block)
+        r.truth_error = row.rmse
+
+
 def table(results: list[RungResult]) -> str:
     """The ladder as a plain-text table; the last two columns are the other clock's."""
-    head = ("rung", "step size", "ms/frame", "speed-up", "PSNR dB", "RMSE", "wall ms", "query ms")
+    head = ("rung", "step size", "ms/frame", "speed-up", "PSNR dB", "RMSE", "truth", "wall ms", "query ms")
     rows = [head]
     for r in results:
         rows.append((
@@ -271,6 +329,7 @@ def table(results: list[RungResult]) -> str:
             f"{r.speedup:.1f}x",
             "-" if math.isinf(r.psnr_db) else f"{r.psnr_db:.2f}",
             f"{r.rmse:.4f}",
+            "-" if math.isnan(r.truth_error) else f"{r.truth_error:.1%}",
             f"{r.wall_ms:.2f}",
             f"{r.query_ms:.2f}",
         ))
@@ -296,7 +355,7 @@ def run_bench(args) -> int:
     """``playground bench``: print the ladder's table; write the JSON and each rung's image."""
     from tqdm import tqdm
 
-    from .options import parse_size, values_from_args
+    from .options import SPP_RANGE, parse_count, parse_size, values_from_args
     from .gl import headless_context
     from .pipeline import save_png
 
@@ -305,20 +364,22 @@ def run_bench(args) -> int:
     frames = int(args.frames)
     if frames < 1:
         raise PlaygroundError(f"--frames {frames}: at least 1 timed frame per rung")
+    truth_spp = parse_count("--truth-spp", args.truth_spp, (0, SPP_RANGE[1]))
     out_dir = Path(args.out_dir)
     with headless_context(args.backend) as ctx:
         preset = args.preset or "cumulus"
         sys.stdout.write(describe(ctx, values, size, preset))
         sys.stdout.flush()
 
-        # Frames per rung: a warm-up of 1 to 3, the timed ones, and a window for the image.
-        total = sum(3 + frames + frames_to_converge(v) for _, v in ladder(values))
+        # Frames per rung: a warm-up of 1 to 3, the timed ones, and a window for the image (and one
+        # for its clouds' light, with a truth).
+        total = sum(3 + frames + (2 if truth_spp else 1) * frames_to_converge(v) for _, v in ladder(values))
         with tqdm(total=total, desc="bench", unit="frame", file=sys.stderr, leave=False) as bar:
             def progress(name: str) -> None:
                 bar.set_description(name)
                 bar.update(1)
 
-            results = run_ladder(ctx, values, size, frames, progress)
+            results = run_ladder(ctx, values, size, frames, progress, truth_spp, Path(args.truth_cache))
 
     sys.stdout.write(table(results))
     for r in results:

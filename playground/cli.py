@@ -85,6 +85,11 @@ def build_parser() -> argparse.ArgumentParser:
                        help=f"write the table as JSON (default {DEFAULT_BENCH}, which 'playground figures' reads)")
     bench.add_argument("--out-dir", default="out/bench", help="folder for each rung's image (default out/bench)")
     bench.add_argument("--frames", type=int, default=5, help="timed frames per rung after warm-up (default 5)")
+    bench.add_argument("--truth-spp", default="64", metavar="N",
+                       help="samples per pixel of the path-traced truth each rung is measured against, traced at a "
+                            "quarter of each side (default 64; 0: no truth column)")
+    bench.add_argument("--truth-cache", default="out/truth", metavar="DIR",
+                       help="folder that keeps the traced truth between runs (default out/truth)")
 
     figures = sub.add_parser("figures", help="draw the talk's figures from the project's own code, as PNG")
     figures.add_argument("--out", default=str(DEFAULT_OUT), metavar="DIR", help=f"folder for NAME.png (default {DEFAULT_OUT})")

@@ -162,8 +162,10 @@ def _show(value: Any) -> str:
 _PHASES = ("hg", "two-lobe-hg", "draine", "jendersie-deon")
 #: Weather-map texels a side of one cell of the march's space skipping (playground/majorant.py).
 SPACE_SKIPPING_CELL = 4
+#: ``cloud-light``: the final term's light from the clouds alone, before the air in front of them and
+#: with no sky behind: what the path tracer computes (the bench's error against the truth reads it).
 VIEWS = ("final", "coverage", "type", "profile", "density", "transmittance", "single", "multiple", "ambient",
-         "atmosphere", "aerial", "shadow", "ground")
+         "cloud-light", "atmosphere", "aerial", "shadow", "ground")
 
 
 def _p(name, type, default, group, doc, lo=None, hi=None, **kw) -> Param:

@@ -118,3 +118,35 @@ def test_the_bench_command_prints_the_table_and_writes_json_and_images(tmp_path,
 def test_the_bench_refuses_no_timed_frames(capsys):
     assert cli.main(["bench", "--size", "8x8", "--frames", "0"]) == 2
     assert "--frames 0" in capsys.readouterr().err
+
+
+def test_the_truth_error_averages_each_rung_down_to_the_truths_size(monkeypatch):
+    # measure_truth against a fake truth: a rung whose clouds' light is the truth repeated 4x4 (full
+    # resolution) or 1x1 (quarter) measures 0; one 20 % brighter measures 20 %. Without the averaging
+    # down (the nearest wrong code: the top-left pixel of each 4x4 tile) the full-resolution rung of a
+    # noisy image measures 0.25 instead of 0.
+    from playground import compare
+
+    rng = np.random.default_rng(3)
+    truth = rng.uniform(0.2, 1.0, (18, 32, 3)).astype(np.float32)
+    halves = {"final": (truth, truth)}
+    monkeypatch.setattr(compare, "cached_truth_halves", lambda *a, **k: (halves, 0.0))
+    fine = rng.uniform(0.0, 2.0, (72, 128, 3)).astype(np.float32)
+    # Make the 4x4 means of `fine` the truth.
+    fine += np.repeat(np.repeat(truth - compare.block_means(fine, 4), 4, 0), 4, 1)
+    alpha = np.full((72, 128, 1), 0.5, np.float32)
+    rung = bench.RUNGS[0]
+
+    def result(light):
+        a = alpha if light.shape[0] == 72 else alpha[:18, :32]
+        return bench.RungResult(rung, {}, 1.0, 1.0, 1.0, np.zeros((1, 1, 3), np.uint8),
+                                cloud_light=np.concatenate([light, a], axis=2))
+
+    results = [result(fine), result(truth.copy()), result(truth * 1.2)]
+    bench.measure_truth(None, results, (128, 72), 4, None)
+    assert results[0].truth_error == pytest.approx(0.0, abs=1e-5)
+    assert results[1].truth_error == pytest.approx(0.0, abs=1e-6)
+    # 20 % brighter: the RMSE of 0.2 b over the mean of b, b the blocks' (3x3: a tenth of the width) mean luminance.
+    y = truth @ np.array([0.2126, 0.7152, 0.0722], np.float32)
+    b = y[:18, :30].reshape(6, 3, 10, 3).mean(axis=(1, 3))
+    assert results[2].truth_error == pytest.approx(0.2 * np.sqrt(np.mean(b ** 2)) / b.mean(), rel=1e-4)

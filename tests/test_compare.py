@@ -104,3 +104,25 @@ def test_converged_march_changes_only_the_march():
     with pytest.raises(PlaygroundError, match="--march"):
         march_values(values, "fast")
     assert set(CONVERGED_MARCH) <= set(values)
+
+
+def test_cloud_light_view_is_the_sum_of_the_terms_before_the_air():
+    # view = cloud-light (the bench's measure against the truth) is the clouds' light with no air in
+    # front: the sum of the separately rendered terms compare adds up (single, octaves and diffuse
+    # sunlight, sky ambient), each of which leaves the air out.
+    from playground.compare import real_time_terms
+
+    r = renderer()
+    values = fast_values()
+    terms = real_time_terms(r, values, (32, 18))
+    r.render_converged({**values, "view": "cloud-light"}, (32, 18))
+    light = r.read_float("resolved")
+    assert terms["final"].max() > 0.05
+    np.testing.assert_allclose(light[..., :3], terms["final"], rtol=1e-3, atol=1e-5)
+    np.testing.assert_allclose(light[..., 3], terms["alpha"], atol=1e-6)
+    # The final view is the same light after the air (with the atmosphere): 4 % off here, where
+    # the sum above agrees to float rounding; cloud-light with the air applied fails the first check
+    # (1.14 relative off).
+    r.render_converged(values, (32, 18))
+    final = r.read_float("resolved")[..., :3]
+    assert np.abs(final - terms["final"]).max() > 20 * np.abs(light[..., :3] - terms["final"]).max()

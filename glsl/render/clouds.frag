@@ -20,7 +20,7 @@
 // so the present pass can add the sky L0 behind at full resolution. With the
 // atmosphere, rgb has crossed the air to the camera (aerial perspective at the
 // cloud's depth, below). The debug
-// views put one term alone in rgb.
+// views put one term alone in rgb; view cloud-light is the final term before the air.
 // Output 1: r = the cloud's depth, the distance of the in-scattering weighted by
 // the opacity each step adds (u_maxDistance where the ray meets no cloud), which
 // the resolve pass reprojects through.
@@ -112,7 +112,7 @@ vec3 inScatteredSource(vec3 p, float rho, float tauSun, float cosTheta, vec3 sun
 #endif
 }
 
-#if MS_MODEL == MS_MODEL_SLAB && (VIEW == VIEW_FINAL || VIEW == VIEW_MULTIPLE)
+#if MS_MODEL == MS_MODEL_SLAB && (VIEW == VIEW_FINAL || VIEW == VIEW_MULTIPLE || VIEW == VIEW_CLOUD_LIGHT)
   #define SLAB_OCTAVES 1
 #else
   #define SLAB_OCTAVES 0
@@ -267,7 +267,7 @@ void main() {
     state.rgb = state.rgb * air.a + airLight;
     #endif
   #endif
-  #if VIEW == VIEW_FINAL || VIEW == VIEW_SINGLE || VIEW == VIEW_MULTIPLE || VIEW == VIEW_AMBIENT || VIEW == VIEW_AERIAL
+  #if VIEW == VIEW_FINAL || VIEW == VIEW_SINGLE || VIEW == VIEW_MULTIPLE || VIEW == VIEW_AMBIENT || VIEW == VIEW_CLOUD_LIGHT || VIEW == VIEW_AERIAL
     o_cloud = state;
   #else
     o_cloud = vec4(state.rgb, 0.0);

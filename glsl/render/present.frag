@@ -18,7 +18,7 @@
 // (maps, profile, density, transmittance, shadow) show it as it is.
 // With render_mode split or difference the truth is composed beside the clouds
 // (render/truth_display.glsl): the difference view compares the final image and
-// the radiance views (single, multiple, ambient).
+// the radiance views (single, multiple, ambient, cloud-light: the clouds' light before the air).
 //
 // Reference: S. Hillaire, "A Scalable and Production Ready Sky and Atmosphere
 // Rendering Technique", EGSR 2020, sections 5.3-5.4; docs/environment.md.
@@ -133,7 +133,7 @@ void main() {
     o_color = vec4(displayed(tGround > 0.0 ? groundRadiance(pGround, sunDir) : vec3(0.0)), 1.0);
 #elif VIEW == VIEW_SHADOW
     o_color = vec4(vec3(tGround > 0.0 ? cloudShadow(pGround) : 0.0), 1.0);
-#elif VIEW == VIEW_SINGLE || VIEW == VIEW_MULTIPLE || VIEW == VIEW_AMBIENT
+#elif VIEW == VIEW_SINGLE || VIEW == VIEW_MULTIPLE || VIEW == VIEW_AMBIENT || VIEW == VIEW_CLOUD_LIGHT
   #if DIFFERENCE_VIEW
     o_color = vec4(differenceDisplayed(truthAt(gl_FragCoord.xy).rgb - clouds.rgb), 1.0);
   #else
