@@ -184,6 +184,8 @@ class RungResult:
     cloud_light: np.ndarray | None = None
     #: relative RMSE of block-mean luminance against the path-traced truth (nan: not measured)
     truth_error: float = math.nan
+    #: the truth's own noise over this rung's cloud blocks, the least error it can show (nan: not measured)
+    truth_noise: float = math.nan
 
     def row(self) -> dict[str, Any]:
         """The JSON row: rung, step_size [m], ms, speedup, psnr_db (null for the reference),
@@ -314,7 +316,7 @@ def measure_truth(renderer, results: list[RungResult], size: tuple[int, int], sp
         light = light[:h, :w]
         cloud = cloud_blocks(light[..., 3], block)
         row = errors("final", light[..., :3], truth[:h, :w], cloud, (halves[0][:h, :w], halves[1][:h, :w]), block)
-        r.truth_error = row.rmse
+        r.truth_error, r.truth_noise = row.rmse, row.noise
 
 
 def table(results: list[RungResult]) -> str:
@@ -382,6 +384,10 @@ def run_bench(args) -> int:
             results = run_ladder(ctx, values, size, frames, progress, truth_spp, Path(args.truth_cache))
 
     sys.stdout.write(table(results))
+    if truth_spp:
+        tw, th = truth_size(size)
+        sys.stdout.write(f"truth: {tw}x{th}, {truth_spp} spp; its own noise {results[0].truth_noise:.1%}, the least "
+                         "error a rung can show\n")
     for r in results:
         save_png(r.image, out_dir / f"{r.rung.name}.png")
     sys.stdout.write(f"images: {out_dir}/<rung>.png\n")

@@ -72,7 +72,8 @@ def test_run_ladder_measures_every_rung_against_the_reference():
     assert ref.speedup == 1.0 and math.isinf(ref.psnr_db) and ref.row()["psnr_db"] is None
     for r in results:
         assert r.ms > 0 and r.image.shape == (18, 32, 3)
-        assert r.row().keys() == {"rung", "step_size", "ms", "speedup", "psnr_db"}
+        assert r.row().keys() == {"rung", "step_size", "ms", "speedup", "psnr_db", "truth_error"}
+        assert r.row()["truth_error"] is None  # no truth asked for
     assert results[3].row()["step_size"] == values["step_size"] and ref.row()["step_size"] == 9.0
     # Measured at 32x18 (llvmpipe), with the atmosphere: 58.8, 58.7, 33.3, 33.3, 28.4 and 27.8 dB (the
     # clouds' edges against the darker physical sky; without it 57.6, 57.5, 43.1, 43.1, 36.8, 33.3); each
@@ -100,7 +101,7 @@ def test_the_bench_command_prints_the_table_and_writes_json_and_images(tmp_path,
     out = tmp_path / "images"
     path = tmp_path / "ladder.json"
     code = cli.main(["bench", "--size", "32x18", "--frames", "1", "--json", str(path),
-                     "--out-dir", str(out), "--set", *SETS])
+                     "--out-dir", str(out), "--truth-spp", "2", "--truth-cache", str(tmp_path / "truth"), "--set", *SETS])
     assert code == 0
     printed = capsys.readouterr().out
     assert "rung" in printed and "speed-up" in printed and "PSNR" in printed
@@ -111,7 +112,8 @@ def test_the_bench_command_prints_the_table_and_writes_json_and_images(tmp_path,
     rows = json.loads(path.read_text())
     assert [row["rung"] for row in rows] == list(bench.RUNG_NAMES)
     for row in rows:
-        assert set(row) == {"rung", "step_size", "ms", "speedup", "psnr_db"}
+        assert set(row) == {"rung", "step_size", "ms", "speedup", "psnr_db", "truth_error"}
+        assert row["truth_error"] >= 0.0  # measured against the truth (null without one)
     assert rows[0]["speedup"] == 1.0 and rows[0]["psnr_db"] is None and rows[0]["step_size"] == 9.0
 
 
