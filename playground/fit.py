@@ -1,4 +1,4 @@
-"""``playground fit``: the multiple-scattering octaves' a, b, c and the powder term fitted to the
+"""``playground fit``: the multiple-scattering octaves' a, b, c (and the slab's depth) fitted to the
 path-traced truth.
 
 The truth of each view is traced once (and kept in the truth cache, as ``playground compare``
@@ -29,11 +29,11 @@ import numpy as np
 from . import presets, schema
 from .compare import BLOCK, Row, _resolved, cached_truth_halves, format_table, march_values, real_time_terms, rows
 
-#: The parameters fitted: Wrenninge's octaves, and Schneider's powder (it darkens the thin parts,
-#: where the octaves are too bright against the truth).
-FITTED = ("ms_a", "ms_b", "ms_c", "powder")
+#: The parameters fitted: Wrenninge's octaves. Schneider's powder is not: it darkens single
+#: scattering as well, which is right against the truth (and which a trial does not render again).
+FITTED = ("ms_a", "ms_b", "ms_c")
 #: The parameters each ``ms_model`` adds to FITTED.
-MODEL_FITTED = {"wrenninge": (), "slab": ("ms_slab_depth",)}
+MODEL_FITTED = {"wrenninge": (), "slab": ("ms_slab_depth",), "diffusion": ("ms_slab_depth", "ms_buildup_depth")}
 
 
 def fitted_names(values: Mapping[str, Any]) -> tuple[str, ...]:
