@@ -111,7 +111,7 @@ def build_parser() -> argparse.ArgumentParser:
     compare.add_argument("--out-dir", default="out/compare", help="folder for the side-by-side and difference PNGs "
                                                                   "(default out/compare)")
 
-    fit = sub.add_parser("fit", help="fit the multiple-scattering octaves (ms_a, ms_b, ms_c, and ms_slab_depth) to the path-traced truth")
+    fit = sub.add_parser("fit", help="fit the multiple-scattering octaves (ms_a, ms_b, ms_c, and the model's depth) to the path-traced truth")
     fit.add_argument("--preset", action="append", metavar="NAME|FILE",
                      help=f"a view to fit over (repeatable; default: {presets.DEFAULT_PRESET})")
     fit.add_argument("--set", action="append", nargs="+", metavar="NAME=VALUE", help="override parameters of every view")

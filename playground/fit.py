@@ -1,4 +1,4 @@
-"""``playground fit``: the multiple-scattering octaves' a, b, c (and the slab's depth) fitted to the
+"""``playground fit``: the multiple-scattering octaves' a, b, c (and the model's depth) fitted to the
 path-traced truth.
 
 The truth of each view is traced once (and kept in the truth cache, as ``playground compare``
@@ -33,7 +33,7 @@ from .compare import BLOCK, Row, _resolved, cached_truth_halves, format_table, m
 #: scattering as well, which is right against the truth (and which a trial does not render again).
 FITTED = ("ms_a", "ms_b", "ms_c")
 #: The parameters each ``ms_model`` adds to FITTED.
-MODEL_FITTED = {"wrenninge": (), "slab": ("ms_slab_depth",), "diffusion": ("ms_slab_depth", "ms_buildup_depth")}
+MODEL_FITTED = {"wrenninge": (), "slab": ("ms_slab_depth",), "escape": ("ms_escape_depth",)}
 
 
 def fitted_names(values: Mapping[str, Any]) -> tuple[str, ...]:

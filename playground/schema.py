@@ -254,12 +254,16 @@ PARAMS: tuple[Param, ...] = (
     _p("sky_zenith_color", "color", (0.16, 0.33, 0.7), "lighting", "Sky radiance straight up, behind the clouds (L0).", 0.0, 1.0, requires={"atmosphere": (False,)}),
     _p("sky_horizon_color", "color", (0.62, 0.74, 0.9), "lighting", "Sky radiance at the horizon, behind the clouds (L0).", 0.0, 1.0, requires={"atmosphere": (False,)}),
     _p("ms_model", "choice", "wrenninge", "lighting",
-       "Multiple scattering: Wrenninge's octaves as they are, or (slab) their orders i >= 1 scaled by the diffuse "
-       "albedo of a slab as thick as the ray's cloud, so thin cloud lets them escape.", kind="define",
-       choices=("wrenninge", "slab"), requires={"ms_octaves": (2, 3, 4, 5, 6, 7, 8)}),
+       "Multiple scattering: Wrenninge's octaves as they are; (slab) their orders i >= 1 scaled by the diffuse "
+       "albedo of a slab as thick as the ray's cloud, so thin cloud lets them escape; (escape) octave i weighed by "
+       "the chance P^i that its light meets the ray's cloud again i times.", kind="define",
+       choices=("wrenninge", "slab", "escape"), requires={"ms_octaves": (2, 3, 4, 5, 6, 7, 8)}),
     _p("ms_slab_depth", "float", 5.0, "lighting",
        "Optical thickness at which the slab's albedo tau / (tau + D) is one half (two-stream: D = 2 / (1 - g)).",
        0.0, 50.0, requires={"ms_model": ("slab",)}),
+    _p("ms_escape_depth", "float", 2.0, "lighting",
+       "Optical depth of a view ray's cloud per mean depth of escape: the chance that light scattered in it "
+       "scatters again, P = 1 - exp(-tau / D) (0: always).", 0.0, 50.0, requires={"ms_model": ("escape",)}),
     _p("ms_octaves", "int", 4, "lighting", "Wrenninge's octave count N (1: single scattering only).", 1, 8),
     _p("ms_a", "float", 0.45, "lighting", "Wrenninge's a: optical-depth attenuation per octave.", 0.0, 1.0, requires={"ms_octaves": (2, 3, 4, 5, 6, 7, 8)}),
     _p("ms_b", "float", 0.55, "lighting", "Wrenninge's b: contribution per octave.", 0.0, 1.0, requires={"ms_octaves": (2, 3, 4, 5, 6, 7, 8)}),

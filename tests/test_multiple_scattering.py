@@ -198,3 +198,64 @@ def test_slab_with_no_depth_is_wrenninges_sum():
     # Planted: rayOctaves left out at the end of the march misses by the largest pixel itself (1.0 of it).
     np.testing.assert_allclose(_octave_view("slab", ms_slab_depth=0.0)[..., :3], plain, rtol=0,
                                atol=1e-5 * plain.max())
+
+
+# -- ms_model = escape: octave i weighed by the chance P^i of meeting the ray's cloud again ------
+
+def rescatter_chance_reference(transmittance, depth):
+    """P = 1 - exp(-tau / D), tau = -ln Tr, 1 where D = 0; float64."""
+    tau = -np.log(np.maximum(transmittance, 1e-30))
+    return np.where(depth > 0, 1.0 - np.exp(-tau / np.where(depth > 0, depth, 1.0)), 1.0)
+
+
+ESCAPE_INCLUDES = dict(includes=["lighting/multiple_scattering.glsl", "octaves_hg.glsl"], include_dirs=[TESTS_GLSL])
+
+
+def test_rescatter_chance_matches_the_free_path_form(probe):
+    t, d = (f32(c) for c in zip(*itertools.product([1.0, 0.9, 0.5, 0.02, 1e-6, 0.0], [0.0, 0.5, 1.9, 13.0])))
+    got = probe("rescatterChance(t, d)", t=t, d=d, **ESCAPE_INCLUDES).astype(np.float64)
+    # Planted (measured): exp(-tau D) in place of exp(-tau / D) misses by 0.95, tau / (tau + D) (the slab's
+    # albedo) by 0.20; the bound is 1e-5 relative + 1e-6 (float32's exp and log).
+    assert_allclose(got, rescatter_chance_reference(t, d), rtol=1e-5, atol=1e-6)
+
+
+def test_rescattered_octaves_weigh_order_i_by_the_chance_to_the_i(probe):
+    """sum_{1 <= i < N} P^i orders[i]; orders[0] (single scattering) is never counted."""
+    rng = np.random.default_rng(3)
+    n = np.repeat(np.arange(1, MAX_OCTAVES + 1), 6).astype(np.float64)
+    t = f32(rng.uniform(0.0, 1.0, n.size))
+    d = f32(rng.choice([0.0, 0.7, 2.0, 6.0], n.size))
+    orders = f32(rng.uniform(0.1, 2.0, (MAX_OCTAVES, n.size)))
+    names = {f"o{i}": orders[i] for i in range(MAX_OCTAVES)}
+    array = ", ".join(f"vec3(o{i})" for i in range(MAX_OCTAVES))
+    got = probe(f"rescatteredOctaves(vec3[MAX_SCATTERING_OCTAVES]({array}), int(n + 0.5), t, d).x",
+                n=n, t=t, d=d, **names, **ESCAPE_INCLUDES).astype(np.float64)
+    p = rescatter_chance_reference(t, d)
+    expected = sum(np.where(i < n, p ** i * orders[i], 0.0) for i in range(1, MAX_OCTAVES))
+    # Planted (measured): P^(i+1) misses by 0.83 (99 % of that sum), P for every order by 2.0, orders[0]
+    # counted by 1.7 (sums of 0.1 to 14); the bound is 1e-5 relative + 1e-6.
+    assert_allclose(got, expected, rtol=1e-5, atol=1e-6)
+
+
+def test_escape_weighs_each_octave_of_a_ray_by_the_chance_of_its_cloud():
+    """The clouds pass's escape octaves are Wrenninge's octaves of the same ray, each order i (the
+    difference of N = i + 2 and N = i + 1) times P(Tr of the ray)^i."""
+    n = 4
+    plain = [_octave_view("wrenninge", ms_octaves=k) for k in range(2, n + 1)]
+    orders = [plain[0][..., :3]] + [plain[k][..., :3] - plain[k - 1][..., :3] for k in range(1, len(plain))]
+    escape = _octave_view("escape", ms_octaves=n, ms_escape_depth=1.5)
+    assert plain[-1][..., :3].max() > 0 and (plain[-1][..., 3] < 0.5).any()
+    np.testing.assert_array_equal(escape[..., 3], plain[-1][..., 3])  # the transmittance is the model's input
+    p = rescatter_chance_reference(plain[-1][..., 3].astype(np.float64), 1.5)[..., None]
+    expected = sum(p ** (i + 1) * o for i, o in enumerate(orders))
+    # Planted (measured): P^(i+1) in place of P^i misses by 0.077 (0.12 of the octaves' largest pixel,
+    # 0.63), P for every order by 0.081 (0.13 of it): the bound is 1e-4 of it.
+    np.testing.assert_allclose(escape[..., :3], expected, rtol=0, atol=1e-4 * plain[-1][..., :3].max())
+
+
+def test_escape_with_no_depth_is_wrenninges_sum():
+    """At D = 0 (P = 1) the escape octaves, gathered order by order, add up to Wrenninge's (float32 rounding)."""
+    plain = _octave_view("wrenninge")[..., :3]
+    # Planted (measured): the last order dropped (i < N - 1) misses by 0.16 (0.26 of the largest pixel).
+    np.testing.assert_allclose(_octave_view("escape", ms_escape_depth=0.0)[..., :3], plain, rtol=0,
+                               atol=1e-5 * plain.max())

@@ -70,3 +70,48 @@ float slabAlbedo(float transmittance, float depth) {
     float tau = -log(max(transmittance, 1e-30));
     return depth > 0.0 ? tau / (tau + depth) : 1.0;
 }
+
+// ms_model = escape: octave i stands for light scattered i + 1 times, and every scattering after
+// the first needs the light to meet the cloud again before it leaves. Along a view ray of optical
+// depth tau (the ray's cloud, once per ray), light scattered in it meets that cloud again with the
+// chance of a free path shorter than the distance out of it,
+//
+//   P(tau) = 1 - exp(-tau / D),   tau = -ln Tr(ray),   L = L_single + sum_{i>=1} P(tau)^i L_i,
+//
+// D (ms_escape_depth) the ray's depth per mean depth of escape; D = 0 leaves the octaves
+// unscaled (P = 1). Thin cloud keeps its single scattering and loses its high orders fastest;
+// in a dense core P = 1 and the octaves are Wrenninge's. The octaves i >= 1 of a ray are
+// therefore gathered apart, each order on its own, and weighed at the ray's end.
+//
+// Reference: C. F. Bohren, "Multiple scattering of light and some of its observable
+// consequences", Am. J. Phys. 55, 1987 (the chance of scattering again in a cloud of optical
+// depth tau); Wrenninge 2015 (the octaves).
+float rescatterChance(float transmittance, float depth) {
+    float tau = -log(max(transmittance, 1e-30));
+    return depth > 0.0 ? 1.0 - exp(-tau / depth) : 1.0;
+}
+
+// The octaves i >= 1 of a ray, gathered order by order, weighed by P^i (rescatterChance).
+vec3 rescatteredOctaves(vec3 orders[MAX_SCATTERING_OCTAVES], int octaves, float transmittance, float depth) {
+    float chance = rescatterChance(transmittance, depth);
+    float weight = 1.0;  // P^i
+    vec3 sum = vec3(0.0);
+    for (int i = 1; i < MAX_SCATTERING_OCTAVES; ++i) {
+        if (i >= octaves) break;
+        weight *= chance;
+        sum += weight * orders[i];
+    }
+    return sum;
+}
+
+// Adds to orders[i] (i >= 1) octave i's in-scattered light at a sample: light (the sample's
+// sigma_s rho E times its step's share) times b^i p(c^i g) exp(-a^i tau_sun).
+void gatherOctaves(inout vec3 orders[MAX_SCATTERING_OCTAVES], float weighted[MAX_SCATTERING_OCTAVES],
+                   float tauSun, int octaves, float a, vec3 light) {
+    float ai = 1.0;  // a^i
+    for (int i = 1; i < MAX_SCATTERING_OCTAVES; ++i) {
+        if (i >= octaves) break;
+        ai *= a;
+        orders[i] += light * (weighted[i] * beerLambert(ai * tauSun));
+    }
+}

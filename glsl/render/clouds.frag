@@ -82,9 +82,9 @@ float fullDensity(vec3 p, vec2 cheap, NoiseLod lod) {
 float rayPhases[MAX_SCATTERING_OCTAVES];
 Ambient rayLight;
 
-// The octaves that the sun's source sums at a sample: all of them, or with ms_model = slab
-// single scattering alone (the octaves i >= 1 are gathered apart, in rayOctaves).
-#if MS_MODEL == MS_MODEL_SLAB
+// The octaves that the sun's source sums at a sample: all of them, or with ms_model = slab or
+// escape single scattering alone (the octaves i >= 1 are gathered apart, in rayOctaves or rayOrders).
+#if MS_MODEL == MS_MODEL_SLAB || MS_MODEL == MS_MODEL_ESCAPE
   #define SOURCE_OCTAVES 1
 #else
   #define SOURCE_OCTAVES u_msOctaves
@@ -100,8 +100,8 @@ vec3 inScatteredSource(vec3 p, float rho, float tauSun, float cosTheta, vec3 sun
     return vec3(sigmaT * rho * beerLambert(tauSun));  // sunlight reaching what is seen
 #elif VIEW == VIEW_SINGLE
     return u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 0, 1, abc.x), rho);
-#elif VIEW == VIEW_MULTIPLE && MS_MODEL == MS_MODEL_SLAB
-    return vec3(0.0);  // all in rayOctaves
+#elif VIEW == VIEW_MULTIPLE && (MS_MODEL == MS_MODEL_SLAB || MS_MODEL == MS_MODEL_ESCAPE)
+    return vec3(0.0);  // all in rayOctaves or rayOrders
 #elif VIEW == VIEW_MULTIPLE
     return u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 1, u_msOctaves, abc.x), rho);
 #elif VIEW == VIEW_AMBIENT
@@ -122,15 +122,30 @@ vec3 inScatteredSource(vec3 p, float rho, float tauSun, float cosTheta, vec3 sun
 // (lighting/multiple_scattering.glsl's slabAlbedo) scales them at its end.
 vec3 rayOctaves = vec3(0.0);
 #endif
+#if MS_MODEL == MS_MODEL_ESCAPE && (VIEW == VIEW_FINAL || VIEW == VIEW_MULTIPLE)
+  #define ESCAPE_OCTAVES 1
+#else
+  #define ESCAPE_OCTAVES 0
+#endif
+#if ESCAPE_OCTAVES
+// ms_model = escape: each octave i >= 1 in-scattered along the ray, before the chance of scattering
+// again in the ray's cloud (lighting/multiple_scattering.glsl's rescatteredOctaves) weighs it at its end.
+vec3 rayOrders[MAX_SCATTERING_OCTAVES] = vec3[MAX_SCATTERING_OCTAVES](vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0),
+                                                                      vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0));
+#endif
 
 // One step of the march: its sample's source integrated over dt into state (and, with
-// ms_model = slab, its octaves into rayOctaves).
+// ms_model = slab, its octaves into rayOctaves; with escape, into rayOrders).
 vec4 marchStep(vec4 state, vec3 p, float rho, float tauSun, float cosTheta, vec3 sun, vec3 abc, float dt) {
     float sigmaT = u_sigmaS + u_sigmaA;
     vec3 source = inScatteredSource(p, rho, tauSun, cosTheta, sun, abc);
 #if SLAB_OCTAVES
     vec3 octaves = u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 1, u_msOctaves, abc.x), rho);
     rayOctaves += state.a * stepInscatter(octaves, sigmaT * rho, dt, HILLAIRE != 0);
+#endif
+#if ESCAPE_OCTAVES
+    vec3 light = state.a * stepInscatter(u_sigmaS * rho * sun * powdered(1.0, rho), sigmaT * rho, dt, HILLAIRE != 0);
+    gatherOctaves(rayOrders, rayPhases, tauSun, u_msOctaves, abc.x, light);
 #endif
     return integrateStep(state, source, sigmaT * rho, dt, HILLAIRE != 0);
 }
@@ -251,6 +266,9 @@ void main() {
 #endif
 #if SLAB_OCTAVES
     state.rgb += slabAlbedo(state.a, u_msSlabDepth) * rayOctaves;
+#endif
+#if ESCAPE_OCTAVES
+    state.rgb += rescatteredOctaves(rayOrders, u_msOctaves, state.a, u_msEscapeDepth);
 #endif
     float opacity = 1.0 - state.a;
     o_depth.r = opacity > 1e-4 ? depthSum / opacity : u_maxDistance;
