@@ -122,7 +122,7 @@ vec3 inScatteredSource(vec3 p, float rho, float tauSun, float cosTheta, vec3 sun
 // (lighting/multiple_scattering.glsl's slabAlbedo) scales them at its end.
 vec3 rayOctaves = vec3(0.0);
 #endif
-#if MS_MODEL == MS_MODEL_ESCAPE && (VIEW == VIEW_FINAL || VIEW == VIEW_MULTIPLE)
+#if MS_MODEL == MS_MODEL_ESCAPE && (VIEW == VIEW_FINAL || VIEW == VIEW_MULTIPLE || VIEW == VIEW_CLOUD_LIGHT)
   #define ESCAPE_OCTAVES 1
 #else
   #define ESCAPE_OCTAVES 0
