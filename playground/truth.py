@@ -56,45 +56,20 @@ class Fixture:
                 tuple(self.box_min), tuple(self.box_max))
 
 
-def forward_peak(values: Mapping[str, Any], cone_deg: float, n: int = 4001) -> tuple[float, float]:
-    """(f, q): the share of the phase function, and of the tracer's proposal (its mixture of
-    Henyey-Greenstein lobes, glsl/truth/phase_sampling.glsl), within ``cone_deg`` of forward.
+def forward_peak(values: Mapping[str, Any], cone_deg: float, n: int = 4001) -> float:
+    """f: the share of the phase function within ``cone_deg`` of forward (the tracer draws the phase
+    itself, glsl/truth/phase_sampling.glsl, so its draws in the cone are f of them too).
 
-    f by the midpoint rule over the cone's angle (the peak of g = 0.988 is 0.1 deg wide, so
-    a uniform grid in mu would miss it); q in closed form from HG's cumulative distribution.
+    By the midpoint rule over the cone's angle (the peak of g = 0.988 is 0.1 deg wide, so a uniform
+    grid in mu would miss it).
     """
-    from .ui import _hg, phase_value
+    from .ui import phase_value
 
     if cone_deg <= 0.0:
-        return 0.0, 0.0
+        return 0.0
     cone = math.radians(cone_deg)
     theta = (np.arange(n) + 0.5) * (cone / n)
-    f = float(np.sum(phase_value(values, np.cos(theta)) * np.sin(theta)) * 2.0 * math.pi * cone / n)
-    g1, g2, w2 = proposal_lobes(values)
-    q = (1.0 - w2) * _hg_cone(g1, math.cos(cone)) + w2 * _hg_cone(g2, math.cos(cone))
-    return f, q
-
-
-def proposal_lobes(values: Mapping[str, Any]) -> tuple[float, float, float]:
-    """(g1, g2, weight of lobe 2) of the tracer's proposal, as phaseProposal in phase_sampling.glsl."""
-    from .ui import jendersie_deon_parameters
-
-    choice = values["phase_function"]
-    if choice == "hg":
-        return values["hg_g"], values["hg_g"], 0.0
-    if choice == "two-lobe-hg":
-        return values["hg_g"], values["hg_back_g"], values["hg_back_weight"]
-    if choice == "draine":
-        return values["draine_g"], values["draine_g"], 0.0
-    g_hg, g_d, _, w = jendersie_deon_parameters(values["droplet_diameter"])
-    return g_hg, g_d, w
-
-
-def _hg_cone(g: float, mu_c: float) -> float:
-    """Henyey-Greenstein's probability of a cosine above mu_c."""
-    if abs(g) < 1e-6:
-        return 0.5 * (1.0 - mu_c)
-    return (1.0 - g * g) / (2.0 * g) * (1.0 / (1.0 - g) - 1.0 / math.sqrt(1.0 + g * g - 2.0 * g * mu_c))
+    return float(np.sum(phase_value(values, np.cos(theta)) * np.sin(theta)) * 2.0 * math.pi * cone / n)
 
 
 @dataclass
@@ -186,15 +161,14 @@ class TruthPass(Pass):
         return out
 
     def _forward_uniforms(self, values: Mapping[str, Any]) -> dict[str, float]:
-        """The forward cone's cosine and shares (f, q); off (cos 2) for single scattering alone."""
+        """The forward cone's cosine and the phase's share f in it; off (cos 2) for single scattering alone."""
         cone = float(values["truth_forward_cone"]) if int(values["truth_max_scattering"]) != 1 else 0.0
         key = (cone, values["phase_function"], values["hg_g"], values["hg_back_g"], values["hg_back_weight"],
                values["draine_g"], values["draine_alpha"], values["droplet_diameter"])
         if key != getattr(self, "_forward_key", None):
-            f, q = forward_peak(values, cone)
             self._forward_key = key
             self._forward = {"u_truthForwardCos": math.cos(math.radians(cone)) if cone > 0 else 2.0,
-                             "u_truthForwardShare": f, "u_truthProposalShare": q}
+                             "u_truthForwardShare": forward_peak(values, cone)}
         return self._forward
 
     def _fixture_density(self, renderer: "Renderer") -> moderngl.Texture:

@@ -161,8 +161,8 @@ def test_chunk_majorant_bounds_the_density_along_its_chunk():
 
 
 def test_forward_peak_shares_against_quadrature():
-    """The phase's and the proposal's share within the forward cone, against scipy's quadrature of
-    the phase written out here (J&dE at 10 um: HG(g_HG) and Draine(g_D, alpha) mixed by w)."""
+    """The phase's share within the forward cone, against scipy's quadrature of the phase written
+    out here (J&dE at 10 um: HG(g_HG) and Draine(g_D, alpha) mixed by w)."""
     import math
 
     from scipy.integrate import quad
@@ -185,13 +185,11 @@ def test_forward_peak_shares_against_quadrature():
 
     cone = math.radians(4.0)
     f_ref = quad(lambda t: 2 * math.pi * phase(math.cos(t)) * math.sin(t), 0.0, cone, points=[0.002, 0.02], limit=200)[0]
-    q_ref = sum(wt * quad(lambda t: 2 * math.pi * hg(math.cos(t), g) * math.sin(t), 0.0, cone,
-                          points=[0.002, 0.02], limit=200)[0] for wt, g in ((1 - w, g_hg), (w, g_d)))
-    f, q = forward_peak(values, 4.0)
-    # HG's cumulative distribution with 1/(1+g) for 1/(1-g) (the nearest wrong code, the one first
-    # written) gives q = 0.562 against 0.438: far outside the bound.
-    assert f == pytest.approx(f_ref, rel=1e-4) and q == pytest.approx(q_ref, rel=1e-4)
-    assert forward_peak(values, 0.0) == (0.0, 0.0)
+    f = forward_peak(values, 4.0)
+    # Measured: within 1e-6 of f_ref = 0.4419 (PLANT); the Draine lobe's (1 + alpha mu^2) / norm left
+    # out (HG(g_D) for the lobe, the proposal the tracer drew from before it drew the phase exactly): 0.4382.
+    assert f == pytest.approx(f_ref, rel=1e-4)
+    assert forward_peak(values, 0.0) == 0.0
 
 
 def test_forward_cone_keeps_a_conservative_slab_under_a_uniform_sky_exact(tracer):
