@@ -3,6 +3,7 @@ scattering, the optically thin limit of every order; the majorant of delta track
 the density it must bound."""
 
 import math
+from pathlib import Path
 
 import moderngl
 import numpy as np
@@ -17,6 +18,8 @@ from playground.truth import Fixture
 
 from march_reference import camera_rays
 from render_helpers import fast_values
+
+TESTS_GLSL = Path(__file__).parent / "glsl"
 
 #: A slab 20 km wide (the camera sees only its middle), its top at y = H.
 SLAB_HALF_WIDTH = 20000.0
@@ -61,6 +64,16 @@ def sun_direction(values):
 
 def hg(mu, g):
     return (1 - g * g) / (4 * math.pi * (1 + g * g - 2 * g * mu) ** 1.5)
+
+
+def jendersie_deon(d):
+    """Jendersie and d'Eon's phase at droplet diameter d [um], written out from their paper's fit:
+    HG(g_HG) and Draine(g_D, alpha) mixed by w."""
+    g_hg = math.exp(-0.0990567 / (d - 1.67154))
+    g_d = math.exp(-2.20679 / (d + 3.91029) - 0.428934)
+    alpha = math.exp(3.62489 - 8.29288 / (d + 5.52825))
+    w = math.exp(-0.599085 / (d - 0.641583) - 0.665888)
+    return lambda mu: (1 - w) * hg(mu, g_hg) + w * hg(mu, g_d) * (1 + alpha * mu * mu) / (1 + alpha * (1 + 2 * g_d * g_d) / 3)
 
 
 def test_slab_transmittance_is_beer_lambert(tracer):
@@ -167,29 +180,43 @@ def test_forward_peak_shares_against_quadrature():
 
     from scipy.integrate import quad
 
-    from playground import schema
     from playground.truth import forward_peak
 
     values = {**schema.defaults(), "phase_function": "jendersie-deon", "droplet_diameter": 10.0}
-    d = 10.0
-    g_hg = math.exp(-0.0990567 / (d - 1.67154))
-    g_d = math.exp(-2.20679 / (d + 3.91029) - 0.428934)
-    alpha = math.exp(3.62489 - 8.29288 / (d + 5.52825))
-    w = math.exp(-0.599085 / (d - 0.641583) - 0.665888)
-
-    def hg(mu, g):
-        return (1 - g * g) / (4 * math.pi * (1 + g * g - 2 * g * mu) ** 1.5)
-
-    def phase(mu):
-        return (1 - w) * hg(mu, g_hg) + w * hg(mu, g_d) * (1 + alpha * mu * mu) / (1 + alpha * (1 + 2 * g_d * g_d) / 3)
+    phase = jendersie_deon(10.0)
 
     cone = math.radians(4.0)
     f_ref = quad(lambda t: 2 * math.pi * phase(math.cos(t)) * math.sin(t), 0.0, cone, points=[0.002, 0.02], limit=200)[0]
     f = forward_peak(values, 4.0)
-    # Measured: within 1e-6 of f_ref = 0.4419 (PLANT); the Draine lobe's (1 + alpha mu^2) / norm left
-    # out (HG(g_D) for the lobe, the proposal the tracer drew from before it drew the phase exactly): 0.4382.
+    # Measured: f = 0.441770, within 1e-6 of f_ref. Planted: Draine's norm without its 2 g^2 term
+    # (1 + alpha / 3, in playground/ui.py): 0.44621, 1.0e-2 off, a hundred times the bound.
     assert f == pytest.approx(f_ref, rel=1e-4)
     assert forward_peak(values, 0.0) == 0.0
+
+
+def test_phase_sampling_draws_the_phase_itself():
+    """The tracer's draws of a new direction (glsl/truth/phase_sampling.glsl) against the phase
+    written out here: J&dE at 10 um, whose Draine lobe is drawn by rejection. Each draw's weight is 1,
+    and the share of draws in each band of angle is the phase's integral over it (scipy's quadrature),
+    from the narrow forward peak (0.5 deg) to backward."""
+    from scipy.integrate import quad
+
+    values = {**schema.defaults(), "phase_function": "jendersie-deon", "droplet_diameter": 10.0}
+    n = 1 << 18
+    out = evaluate("sampledPhase(seed)", includes=["phase_sample.glsl"], include_dirs=[TESTS_GLSL],
+                   uniforms=schema.uniforms(values), defines=schema.defines(values), seed=np.arange(n, dtype=np.float32))
+    phase = jendersie_deon(10.0)
+    edges = np.radians([0.0, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 30.0, 60.0, 90.0, 120.0, 150.0, 180.0])
+    p = np.array([quad(lambda t: 2 * math.pi * phase(math.cos(t)) * math.sin(t), a, b, limit=200)[0]
+                  for a, b in zip(edges[:-1], edges[1:])])
+    counts = np.histogram(np.arccos(np.clip(out[:, 0], -1.0, 1.0)), edges)[0]
+    z = (counts - n * p) / np.sqrt(n * p * (1 - p))
+    # Measured: |z| at most 1.31 over the 12 bands, weights all 1. Planted: the Draine lobe drawn as
+    # HG(g_D) without the rejection (the proposal drawn before, then weighted 0.08 .. 1.79): |z| up to
+    # 212 (30..60 deg), and 55 and 72 in the bands 8..30 deg.
+    assert p.sum() == pytest.approx(1.0, abs=1e-4)
+    assert np.abs(z).max() < 5.0
+    assert (out[:, 1] == 1.0).all()
 
 
 def test_forward_cone_keeps_a_conservative_slab_under_a_uniform_sky_exact(tracer):
