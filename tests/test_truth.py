@@ -117,6 +117,33 @@ def test_optically_thin_limit_of_every_order(tracer):
     assert got.mean() == pytest.approx(want.mean(), rel=0.08)
 
 
+def test_thin_slab_toward_the_sun_with_the_forward_cone(tracer):
+    """Looking at the sun through a thin J&dE slab from below, every pixel within the 8 deg cone (the
+    view 10 deg wide): every order with the peak truncated still gives the single scattering of the
+    exact phase, L1 = E w p(theta) (1 - exp(-2 tau / mu)) / 2 (mu_v = mu_s = mu), where the truncated
+    phase is 0 and the peak's own light is all there is."""
+    values = slab_values(sigma_s=0.001, sigma_a=0.001, phase_function="jendersie-deon", droplet_diameter=10.0,
+                         truth_forward_cone=8.0, fov=10.0)
+    l = sun_direction(values)
+    camera = np.array([0.0, -1500.0, 0.0])
+    values = {**values, "camera_position": tuple(camera), "camera_target": tuple(camera + 1000.0 * l)}
+    thickness, size = 10.0, (16, 16)
+    got = trace_slab(tracer, values, thickness, size=size, spp=2048)[..., 0]
+    # L1 averaged over each pixel (the tracer's box filter) on 8 x 8 rays a pixel, over the pixels
+    # 2 .. 7 deg from the sun: the peak (0.7 deg wide) is narrower than a pixel (0.6 deg), and its
+    # core's few pixels, sampled at random points in them, would be most of the noise.
+    d = view_directions(values, (8 * size[0], 8 * size[1]))
+    want = E_SUN * 0.5 * np.vectorize(jendersie_deon(10.0))(d @ l) * 0.5 * (1 - np.exp(-2 * 0.002 * thickness / d[..., 1]))
+    want = want.reshape(size[1], 8, size[0], 8).mean(axis=(1, 3))
+    centres = view_directions(values, size) @ l
+    assert (centres > math.cos(math.radians(8.0))).all()
+    ring = centres < math.cos(math.radians(2.0))
+    # Measured: 1.013 of L1 (seeds 1 .. 3: 0.973, 0.978, 0.979; single scattering alone with the exact
+    # phase, truth_max_scattering 1: 0.990). Without the cone's own sun estimate on the camera ray
+    # (the truncated phase alone, as before): 0.0003 (the peak's light lost, the order tau^2 alone).
+    assert got[ring].mean() == pytest.approx(want[ring].mean(), rel=0.06)
+
+
 def test_coverage_majorant_bounds_every_reachable_texel():
     rng = np.random.default_rng(3)
     weather = rng.random((32, 32)).astype(np.float32)

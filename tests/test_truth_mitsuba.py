@@ -43,9 +43,10 @@ def test_tracer_matches_mitsuba_on_block_means(tracer, name):
     want = block_means(luminance(reference), 8)
     lit = want > 0.05 * want.max()
     rel = np.abs(got[lit] - want[lit]) / want[lit]
-    # Measured (Mitsuba at 2048 spp): the lit blocks' sum at 0.9995 (ball), 0.983 (blocks), 1.0065
-    # (cube) of Mitsuba's; the worst single block 2.7 %, 12 % and 4.4 % off (noise of 16 k paths per
-    # block and the voxels' placement). Without the albedo at each collision (the nearest wrong
+    # Measured (Mitsuba at 2048 spp), with the default 8 deg forward cone: the lit blocks' sum at
+    # 0.9988 (ball), 0.9867 (blocks), 1.0002 (cube) of Mitsuba's; the worst single block 4.3 %, 13 % and
+    # 7.2 % off (noise of 16 k paths per block and the voxels' placement). With the exact phase (cone 0):
+    # 0.9995, 0.983, 1.0065, the worst blocks 2.7 %, 12 %, 4.4 %. Without the albedo at each collision (the nearest wrong
     # code) the sums are 1.150, 1.113 and 1.144.
     assert got[lit].sum() / want[lit].sum() == pytest.approx(1.0, abs=0.02)
     assert rel.max() < 0.2

@@ -17,6 +17,11 @@
 // shadow ray, or a new majorant chunk): llvmpipe stops any shader after 65535 iterations in all,
 // so the work per pixel per frame is bounded and a path cut short is counted, not hidden.
 //
+// With truth_forward_cone the phase's peak within the cone counts as no scattering (delta-M,
+// phase_sampling.glsl): its light stays in the sun's beam. A camera ray pointing within the cone of
+// the sun would then miss the peak's light scattered once toward it (the silver lining), so the
+// cone's own collisions along the camera ray take the sun's estimate with the cone's phase.
+//
 // Output 0: rgb += the path's in-scattered radiance (paths that scattered at least once), a += 1.
 // Output 1: r += 1 where the camera ray left the medium without scattering (its transmittance,
 // so L_final = L + T L_behind), g += 1 for a path cut short.
@@ -115,6 +120,7 @@ void main() {
     Sunlight light = raySunlight(u_cameraPosition + path.d * max(path.t, 0.0), sunDir);
     Track shadow = path;
     bool shadowing = false;  // a shadow ray toward the sun is being tracked
+    bool coneShadow = false; // ... from a collision of the camera ray within the cone (see below)
     bool last = false;       // the path scattered its last allowed time: it only attenuates now
     float sunT = 0.0;        // the shadow ray's transmittance so far
     float beta = 1.0;        // the path's weight
@@ -132,8 +138,14 @@ void main() {
                                 SHADOW_ROULETTE, rng);
             if (r != -1 && sunT > 0.0) continue;
             vec3 p = shadow.o;
-            radiance += beta * sunT * scatteringPhase(dot(path.d, sunDir)) * sunlightAt(light, layerFraction(p));
             shadowing = false;
+            if (coneShadow) {
+                // The sun's light scattered once by the peak into the camera; the camera ray goes on.
+                radiance += beta * sunT * conePhase(dot(path.d, sunDir)) * sunlightAt(light, layerFraction(p));
+                coneShadow = false;
+                continue;
+            }
+            radiance += beta * sunT * scatteringPhase(dot(path.d, sunDir)) * sunlightAt(light, layerFraction(p));
             // The path's next direction from the phase function.
             float w;
             vec3 d = samplePhase(path.d, rng, w);
@@ -160,7 +172,16 @@ void main() {
                 beta *= max(1.0 - ratio, 0.0);  // past the last scattering allowed: ratio tracking to the sky
                 done = beta <= 0.0;
             } else if (u >= ratio) {
-                forwardScattered = forwardScattered || (events == 0 && u < ratio + sigmaForward * rho / path.mu);
+                bool cone = events == 0 && u < ratio + sigmaForward * rho / path.mu;
+                forwardScattered = forwardScattered || cone;
+                // A camera ray within the cone of the sun sees the peak's single scattering of it, which
+                // the truncated phase leaves out: the sun's estimate at the cone's own collisions (drawn
+                // at sigma_s f rho) with the cone's phase p [cos > cos_c] / f. Elsewhere that is 0.
+                if (cone && dot(path.d, sunDir) > u_truthForwardCos) {
+                    shadow = newTrack(p, sunDir, FAR);
+                    sunT = SUN_LIGHT * sunAboveHorizon(p, sunDir);
+                    shadowing = coneShadow = true;
+                }
             } else {
                 events += 1;
                 beta *= albedo;
