@@ -152,25 +152,31 @@ def successive(app, counts=(1, 2, 4, 8, 16, 32)) -> dict[int, np.ndarray]:
 def test_the_truth_converges_in_the_window(make_app):
     """The truth's mean after N and after 2N still frames: their difference is half that of two
     independent means of N samples, so it falls as 1/sqrt(2N): half from N = 1 to 4, and again to 16,
-    whatever the noise's size, with no reference to trust."""
+    whatever the noise's size, with no reference to trust; for single scattering and for every order."""
     app = open_app(make_app, "split", size=(32, 18))
     assert app.set_param("truth_max_scattering", 1)  # single scattering: a noise of finite variance
     images = successive(app)
     rmse = {n: float(np.sqrt(np.mean((images[2 * n] - images[n]) ** 2))) for n in (1, 4, 16)}
-    # Measured: 0.0238, 0.0121, 0.0056 (ratios 0.51 and 0.24; 0.5 and 0.25 expected), the mean at 32
-    # samples 1.013x that at 4. Planted: the random numbers not advancing with the sample (u_truthSample
+    # Measured: 0.0206, 0.0109, 0.0055 (ratios 0.53 and 0.27; 0.5 and 0.25 expected), the mean at 32
+    # samples 0.991x that at 4 (with the phase's earlier weighted proposal: 0.0238, 0.0121, 0.0056).
+    # Planted (with that proposal): the random numbers not advancing with the sample (u_truthSample
     # left out of the seed): 0 each (no ratio); the previous sum dropped (each frame a fresh 1-sample
     # mean, while the count still grows): 0.048, 0.040, 0.043, ratios 0.84 and 0.91.
     assert 0.35 < rmse[4] / rmse[1] < 0.7
     assert 0.12 < rmse[16] / rmse[1] < 0.4
     assert images[32].mean() == pytest.approx(images[4].mean(), rel=0.1)
 
-    # Every order: the sun's light through the phase's forward peak after several scatterings gives
-    # rare bright samples that hold the RMSE up at these counts (0.13, 0.14, 0.18 here), so the test is
-    # on the typical cloud pixel: the median of |I_2N - I_N| over pixels with cloud, measured 0.061,
-    # 0.037, 0.026 (0.43x from 1 to 16, slower than the 0.25x of a finite variance).
+    # Every order, in the window's default settings (the phase drawn exactly, the forward peak within
+    # truth_forward_cone counted as no scattering): a finite variance too, the same fall.
     assert app.set_param("truth_max_scattering", 0)
-    images = successive(app, (1, 2, 16, 32))
-    cloud = images[32] > 0.01
-    median = {n: float(np.median(np.abs(images[2 * n] - images[n])[cloud])) for n in (1, 16)}
-    assert median[16] < 0.6 * median[1]
+    images = successive(app, (2, 4, 8, 16, 32, 64))
+    rmse = {n: float(np.sqrt(np.mean((images[2 * n] - images[n]) ** 2))) for n in (2, 8, 32)}
+    # From N = 2: a single path's radiance is skewed (a sunlit event toward the sun's side weighs 25x a
+    # typical one), so over 576 pixels the first sample's RMSE alone swings 0.13 .. 0.57 between seeds.
+    # Measured: 0.189, 0.104, 0.062 (ratios 0.55 and 0.60; headless seeds 1 .. 3: 0.33 .. 0.58 and
+    # 0.36 .. 0.55). Planted, the old behaviour (no cone, the Draine lobe drawn from HG(g_D) and
+    # weighted): 0.178, 0.071, 0.635 (0.40, then 8.9: a bright sample at N = 33 .. 64); the old
+    # sampler with a 4 deg cone: 0.70 and 0.85; the old sampler alone with the 8 deg cone
+    # (DRAINE_TRIES 0, every Draine draw weighted): 0.96 and 0.53.
+    assert rmse[8] / rmse[2] < 0.75
+    assert rmse[32] / rmse[8] < 0.75
