@@ -400,9 +400,9 @@ PARAMS: tuple[Param, ...] = (
     _p("truth_forward_cone", "float", 8.0, "truth",
        "Scattering within this angle of forward counts as no scattering when paths scatter more than once "
        "(truth_max_scattering other than 1): the phase's narrow forward peak, which otherwise needs thousands of "
-       "samples, becomes a lower extinction (delta-M; 0: the exact phase). 8 deg: the all-orders truth's error "
-       "falls as 1/sqrt(N) in the window, its mean within 1 % of 2 and 4 deg; it misses the peak's light "
-       "within the cone of the sun.", 0.0, 20.0, unit="deg",
+       "samples, becomes a lower extinction (delta-M; 0: the exact phase), its light kept in the sun's beam (and "
+       "its single scattering seen by camera rays within the cone of the sun). 8 deg: the all-orders truth's "
+       "error falls as 1/sqrt(N) in the window, its mean within 1 % of 2 and 4 deg.", 0.0, 20.0, unit="deg",
        requires={"render_mode": TRACED_MODES}),
     _p("truth_max_iterations", "int", 16384, "truth",
        "Most free-path and shadow-ray steps of one path in one frame (a path cut there is counted; llvmpipe stops "
