@@ -3,6 +3,7 @@ scattering, the optically thin limit of every order; the majorant of delta track
 the density it must bound."""
 
 import math
+from pathlib import Path
 
 import moderngl
 import numpy as np
@@ -17,6 +18,8 @@ from playground.truth import Fixture
 
 from march_reference import camera_rays
 from render_helpers import fast_values
+
+TESTS_GLSL = Path(__file__).parent / "glsl"
 
 #: A slab 20 km wide (the camera sees only its middle), its top at y = H.
 SLAB_HALF_WIDTH = 20000.0
@@ -63,6 +66,16 @@ def hg(mu, g):
     return (1 - g * g) / (4 * math.pi * (1 + g * g - 2 * g * mu) ** 1.5)
 
 
+def jendersie_deon(d):
+    """Jendersie and d'Eon's phase at droplet diameter d [um], written out from their paper's fit:
+    HG(g_HG) and Draine(g_D, alpha) mixed by w."""
+    g_hg = math.exp(-0.0990567 / (d - 1.67154))
+    g_d = math.exp(-2.20679 / (d + 3.91029) - 0.428934)
+    alpha = math.exp(3.62489 - 8.29288 / (d + 5.52825))
+    w = math.exp(-0.599085 / (d - 0.641583) - 0.665888)
+    return lambda mu: (1 - w) * hg(mu, g_hg) + w * hg(mu, g_d) * (1 + alpha * mu * mu) / (1 + alpha * (1 + 2 * g_d * g_d) / 3)
+
+
 def test_slab_transmittance_is_beer_lambert(tracer):
     values = slab_values(sigma_s=0.009, sigma_a=0.001)
     thickness = 100.0  # tau = 1 straight down
@@ -102,6 +115,33 @@ def test_optically_thin_limit_of_every_order(tracer):
     # tau adds about 1 %. Measured: 1.020 of the limit; without the albedo at each collision (the
     # nearest wrong code) 2.12.
     assert got.mean() == pytest.approx(want.mean(), rel=0.08)
+
+
+def test_thin_slab_toward_the_sun_with_the_forward_cone(tracer):
+    """Looking at the sun through a thin J&dE slab from below, every pixel within the 8 deg cone (the
+    view 10 deg wide): every order with the peak truncated still gives the single scattering of the
+    exact phase, L1 = E w p(theta) (1 - exp(-2 tau / mu)) / 2 (mu_v = mu_s = mu), where the truncated
+    phase is 0 and the peak's own light is all there is."""
+    values = slab_values(sigma_s=0.001, sigma_a=0.001, phase_function="jendersie-deon", droplet_diameter=10.0,
+                         truth_forward_cone=8.0, fov=10.0)
+    l = sun_direction(values)
+    camera = np.array([0.0, -1500.0, 0.0])
+    values = {**values, "camera_position": tuple(camera), "camera_target": tuple(camera + 1000.0 * l)}
+    thickness, size = 10.0, (16, 16)
+    got = trace_slab(tracer, values, thickness, size=size, spp=2048)[..., 0]
+    # L1 averaged over each pixel (the tracer's box filter) on 8 x 8 rays a pixel, over the pixels
+    # 2 .. 7 deg from the sun: the peak (0.7 deg wide) is narrower than a pixel (0.6 deg), and its
+    # core's few pixels, sampled at random points in them, would be most of the noise.
+    d = view_directions(values, (8 * size[0], 8 * size[1]))
+    want = E_SUN * 0.5 * np.vectorize(jendersie_deon(10.0))(d @ l) * 0.5 * (1 - np.exp(-2 * 0.002 * thickness / d[..., 1]))
+    want = want.reshape(size[1], 8, size[0], 8).mean(axis=(1, 3))
+    centres = view_directions(values, size) @ l
+    assert (centres > math.cos(math.radians(8.0))).all()
+    ring = centres < math.cos(math.radians(2.0))
+    # Measured: 1.013 of L1 (seeds 1 .. 3: 0.973, 0.978, 0.979; single scattering alone with the exact
+    # phase, truth_max_scattering 1: 0.990). Without the cone's own sun estimate on the camera ray
+    # (the truncated phase alone, as before): 0.0003 (the peak's light lost, the order tau^2 alone).
+    assert got[ring].mean() == pytest.approx(want[ring].mean(), rel=0.06)
 
 
 def test_coverage_majorant_bounds_every_reachable_texel():
@@ -161,37 +201,49 @@ def test_chunk_majorant_bounds_the_density_along_its_chunk():
 
 
 def test_forward_peak_shares_against_quadrature():
-    """The phase's and the proposal's share within the forward cone, against scipy's quadrature of
-    the phase written out here (J&dE at 10 um: HG(g_HG) and Draine(g_D, alpha) mixed by w)."""
+    """The phase's share within the forward cone, against scipy's quadrature of the phase written
+    out here (J&dE at 10 um: HG(g_HG) and Draine(g_D, alpha) mixed by w)."""
     import math
 
     from scipy.integrate import quad
 
-    from playground import schema
     from playground.truth import forward_peak
 
     values = {**schema.defaults(), "phase_function": "jendersie-deon", "droplet_diameter": 10.0}
-    d = 10.0
-    g_hg = math.exp(-0.0990567 / (d - 1.67154))
-    g_d = math.exp(-2.20679 / (d + 3.91029) - 0.428934)
-    alpha = math.exp(3.62489 - 8.29288 / (d + 5.52825))
-    w = math.exp(-0.599085 / (d - 0.641583) - 0.665888)
-
-    def hg(mu, g):
-        return (1 - g * g) / (4 * math.pi * (1 + g * g - 2 * g * mu) ** 1.5)
-
-    def phase(mu):
-        return (1 - w) * hg(mu, g_hg) + w * hg(mu, g_d) * (1 + alpha * mu * mu) / (1 + alpha * (1 + 2 * g_d * g_d) / 3)
+    phase = jendersie_deon(10.0)
 
     cone = math.radians(4.0)
     f_ref = quad(lambda t: 2 * math.pi * phase(math.cos(t)) * math.sin(t), 0.0, cone, points=[0.002, 0.02], limit=200)[0]
-    q_ref = sum(wt * quad(lambda t: 2 * math.pi * hg(math.cos(t), g) * math.sin(t), 0.0, cone,
-                          points=[0.002, 0.02], limit=200)[0] for wt, g in ((1 - w, g_hg), (w, g_d)))
-    f, q = forward_peak(values, 4.0)
-    # HG's cumulative distribution with 1/(1+g) for 1/(1-g) (the nearest wrong code, the one first
-    # written) gives q = 0.562 against 0.438: far outside the bound.
-    assert f == pytest.approx(f_ref, rel=1e-4) and q == pytest.approx(q_ref, rel=1e-4)
-    assert forward_peak(values, 0.0) == (0.0, 0.0)
+    f = forward_peak(values, 4.0)
+    # Measured: f = 0.441770, within 1e-6 of f_ref. Planted: Draine's norm without its 2 g^2 term
+    # (1 + alpha / 3, in playground/ui.py): 0.44621, 1.0e-2 off, a hundred times the bound.
+    assert f == pytest.approx(f_ref, rel=1e-4)
+    assert forward_peak(values, 0.0) == 0.0
+
+
+def test_phase_sampling_draws_the_phase_itself():
+    """The tracer's draws of a new direction (glsl/truth/phase_sampling.glsl) against the phase
+    written out here: J&dE at 10 um, whose Draine lobe is drawn by rejection. Each draw's weight is 1,
+    and the share of draws in each band of angle is the phase's integral over it (scipy's quadrature),
+    from the narrow forward peak (0.5 deg) to backward."""
+    from scipy.integrate import quad
+
+    values = {**schema.defaults(), "phase_function": "jendersie-deon", "droplet_diameter": 10.0}
+    n = 1 << 18
+    out = evaluate("sampledPhase(seed)", includes=["phase_sample.glsl"], include_dirs=[TESTS_GLSL],
+                   uniforms=schema.uniforms(values), defines=schema.defines(values), seed=np.arange(n, dtype=np.float32))
+    phase = jendersie_deon(10.0)
+    edges = np.radians([0.0, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 30.0, 60.0, 90.0, 120.0, 150.0, 180.0])
+    p = np.array([quad(lambda t: 2 * math.pi * phase(math.cos(t)) * math.sin(t), a, b, limit=200)[0]
+                  for a, b in zip(edges[:-1], edges[1:])])
+    counts = np.histogram(np.arccos(np.clip(out[:, 0], -1.0, 1.0)), edges)[0]
+    z = (counts - n * p) / np.sqrt(n * p * (1 - p))
+    # Measured: |z| at most 1.31 over the 12 bands, weights all 1. Planted: the Draine lobe drawn as
+    # HG(g_D) without the rejection (the proposal drawn before, then weighted 0.08 .. 1.79): |z| up to
+    # 212 (30..60 deg), and 55 and 72 in the bands 8..30 deg.
+    assert p.sum() == pytest.approx(1.0, abs=1e-4)
+    assert np.abs(z).max() < 5.0
+    assert (out[:, 1] == 1.0).all()
 
 
 def test_forward_cone_keeps_a_conservative_slab_under_a_uniform_sky_exact(tracer):
