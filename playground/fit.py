@@ -163,7 +163,8 @@ def run_fit(args) -> int:
         print(format_table(f"{v.name} after ", after[v.name]))
     print("fitted: " + ", ".join(f"{k} = {val:.3f}" for k, val in fitted.items()) +
           f"  ({size[0]}x{size[1]}, {block}x{block} blocks, {spp} spp, {time.perf_counter() - start:.0f} s)")
-    base = presets.values_for(names[0])
+    args.preset = names[0]
+    base = values_from_args(args)  # the first view's values with --set: the model fitted (ms_model) among them
     path = presets.save(args.out, {**base, **fitted}, f"{presets.read(names[0]).description} (octaves fitted to the "
                         f"path-traced truth: playground fit)", overwrite=True)
     print(f"wrote {path}")

@@ -30,3 +30,30 @@ def test_block_means_of_another_block_size_against_loops():
     want = np.array([[a[8 * i:8 * i + 8, 8 * j:8 * j + 8].mean() for j in range(3)] for i in range(2)])
     np.testing.assert_allclose(got, want, rtol=1e-12)
     assert got.shape == (2, 3)  # the partial tiles at the edges are dropped
+
+
+def test_the_fit_writes_the_fitted_values_with_the_model_they_were_fitted_for(tmp_path, capsys):
+    # The preset written must reproduce the fitted view: its --set values (here ms_model = escape, which
+    # the fitted ms_escape_depth belongs to) as well as the fitted ones. Written from the preset alone
+    # (the nearest wrong code, what the command did), the file had no ms_model: read back, its octaves
+    # were Wrenninge's, and cumulus's final error measured 29.7 % instead of the fit's 10.0 %.
+    import tomllib
+
+    from playground import cli
+    from render_helpers import FAST
+
+    out = tmp_path / "fitted.toml"
+    sets = [f"{k}={v}" for k, v in FAST.items()] + ["ms_model=escape", "coverage=0.7"]
+    assert cli.main(["fit", "--size", "16x9", "--spp", "2", "--block", "4", "--trials", "3",
+                     "--truth-cache", str(tmp_path / "truth"), "--out", str(out), "--set", *sets]) == 0
+    params = tomllib.loads(out.read_text())["params"]
+    assert params["ms_model"] == "escape" and params["coverage"] == 0.7
+    # And the fitted values as printed (a value the fit left at its default is not written).
+    import re
+
+    from playground import schema
+
+    printed = dict(re.findall(r"(ms_\w+) = ([0-9.]+)", capsys.readouterr().out.split("fitted: ")[-1]))
+    assert set(printed) == {"ms_a", "ms_b", "ms_c", "ms_escape_depth"}
+    for name, value in printed.items():
+        assert params.get(name, schema.BY_NAME[name].default) == pytest.approx(float(value), abs=6e-4)
