@@ -10,7 +10,6 @@ is refused with one line.
 from __future__ import annotations
 
 import io
-import math
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -18,6 +17,7 @@ import numpy as np
 
 from .errors import PlaygroundError
 from .files import atomic_write
+from .wind import wind_offset
 
 NEUTRAL = 128
 CHANNELS = {"coverage": 0, "type": 1}
@@ -81,9 +81,8 @@ def map_texel(values: Mapping[str, Any], time: float, xz: tuple[float, float], s
     (the noise drifts with the wind; the simulated weather's map is read where it is)."""
     x, z = float(xz[0]), float(xz[1])
     if values["weather"] != "simulated":
-        a = math.radians(values["wind_direction"])
-        drift = values["wind_speed"] * time
-        x, z = x - math.sin(a) * drift, z + math.cos(a) * drift
+        dx, _, dz = wind_offset(values, time)
+        x, z = x - dx, z - dz
     scale = values["coverage_scale"]
     return (x / scale % 1.0) * size, (z / scale % 1.0) * size
 

@@ -53,6 +53,7 @@ from .files import atomic_write
 from .light_volume import light_volume_origin
 from .scene_textures import SceneTextures
 from .frame import RENDER_SCALES, Frame, Slot as _Slot, default_passes
+from .wind import wind_offset
 from .upscale import block_pixel, clouds_size, frames_to_converge, jitter_index, upscaling
 from .passes import SAMPLERS as _SAMPLERS, Pass, ProgramStates, check_program, draw
 from .shaders import ProgramCache, ShaderError
@@ -72,6 +73,7 @@ _BAKE = tuple(p.name for p in schema.PARAMS if p.kind == "bake")
 BUILTINS = """
 // ---- built-in, per frame ----
 uniform float u_time;        // seconds since the start [s]
+uniform vec3 u_windOffset;   // the wind's drift at u_time [m] (playground/wind.py)
 uniform vec2 u_resolution;   // size of the output frame [px]
 uniform vec2 u_targetSize;   // size of the target the pass draws into [px]
 uniform int u_frame;         // frame counter
@@ -397,7 +399,7 @@ class Renderer:
         jitter = jitter_index(values, frame)
         offset = tuple(float(v) for v in pixel_offsets(n)[jitter])
         rsize = render_size(values, size)
-        builtins = {"u_time": float(time), "u_frame": int(frame), "u_resolution": (float(width), float(height)),
+        builtins = {"u_time": float(time), "u_windOffset": wind_offset(values, time), "u_frame": int(frame), "u_resolution": (float(width), float(height)),
                     "u_renderScale": float(scale), "u_taaFrames": n, "u_taaIndex": jitter, "u_pixelJitter": offset,
                     "u_upscalePixel": block_pixel(frame),
                     "u_detailMinimum": noise.detail_minimum, "u_detailMean": noise.detail_mean,

@@ -355,6 +355,10 @@ PARAMS: tuple[Param, ...] = (
        "Empty space in one step: where a coarse map of upper bounds of the coverage and the height profile's bound "
        "say a cell of the map holds no cloud along the ray, the march jumps to the cell's boundary (off: long "
        "steps through all of it).", kind="define", requires={"skip_empty": (True,)}),
+    _p("height_bound", "bool", True, "march",
+       "Bounded height: the march ends where the ray leaves the heights at which the profile's bound (the largest "
+       "coverage, the height gradients, the least detail) can exceed skip_density, rather than at the layer's top: "
+       "the steps it leaves out are ones that find no cloud, so the image stays as it was (off: the whole layer).", kind="define", requires={"skip_empty": (True,)}),
     _p("skip_density", "float", 0.02, "march",
        "Skip samples that are at most this dense, judged by the cheap density (an upper bound; 0 skips only empty space).",
        0.0, 1.0, requires={"skip_empty": (True,)}),

@@ -181,11 +181,13 @@ def _requirements(p: schema.Param) -> dict:
     return {**needs, **_SCENE.get(p.name, {})}
 
 
-#: The live window's frame budget, which renders ignore (tests/test_interactive.py checks it).
-_WINDOW_ONLY = ("target_frame_ms",)
+#: Parameters the image does not show: the live window's frame budget, which renders ignore
+#: (tests/test_interactive.py checks it), and
+#: the bounded height, which leaves out only steps that find no cloud (tests/test_height_bound.py).
+_IMAGE_UNCHANGED = ("target_frame_ms", "height_bound")
 
 
-@pytest.mark.parametrize("param", [p for p in schema.PARAMS if p.name != "view" and p.name not in _WINDOW_ONLY],
+@pytest.mark.parametrize("param", [p for p in schema.PARAMS if p.name != "view" and p.name not in _IMAGE_UNCHANGED],
                          ids=lambda p: p.name)
 def test_every_parameter_changes_the_image(param):
     base = fast_values(**{**_requirements(param), "max_steps": 160, "step_size": 180.0})

@@ -81,3 +81,13 @@ float detailMinimumAt(float h) {
     return u_detailMinimum;
 #endif
 }
+
+// The least detailMinimumAt(h) over all heights: a blend of 1 - d and d lies between them, so
+// with the billows it is the least of the detail's minimum and its inverted maximum.
+float detailLeast() {
+#if DETAIL_BILLOWS
+    return min(u_detailMinimum, 1.0 - u_detailMaximum);
+#else
+    return u_detailMinimum;
+#endif
+}

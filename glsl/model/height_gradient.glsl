@@ -9,6 +9,7 @@
 // Reference: A. Schneider, "The Real-time Volumetric Cloudscapes of Horizon Zero Dawn", SIGGRAPH 2015.
 
 #include "params.glsl"
+#include "../common/math.glsl"
 
 float trapezoid(vec4 g, float h) {
     return smoothstep(g.x, max(g.y, g.x + 1e-4), h) * (1.0 - smoothstep(g.z, max(g.w, g.z + 1e-4), h));
@@ -31,4 +32,15 @@ float heightGradientBound(float lo, float hi) {
     lo = max(lo, 0.0);
     hi = min(hi, 1.0);
     return max(trapezoidMax(u_stratusGradient, lo, hi), trapezoidMax(u_cumulusGradient, lo, hi));
+}
+
+// The x in [0, 1] where smoothstep(0, 1, x) = y: the cubic 3x^2 - 2x^3 inverted.
+float smoothstepInverse(float y) {
+    return 0.5 - sin(asin(1.0 - 2.0 * saturate(y)) / 3.0);
+}
+
+// The greatest height fraction at which trapezoid g (trapezoid, above) can exceed
+// level (in [0, 1)): its fall 1 - smoothstep(f0, f1, h) must.
+float trapezoidTop(vec4 g, float level) {
+    return g.z + (max(g.w, g.z + 1e-4) - g.z) * smoothstepInverse(1.0 - level);
 }

@@ -33,26 +33,36 @@ vec2 intersectAltitude(vec3 o, vec3 d, float h) {
     return vec2(min(t0, t1), max(t0, t1));
 }
 
-// The first stretch [t0, t1] of the ray inside the layer, clipped to [0, maxDistance];
-// t1 <= t0 when the ray never enters it (or meets the ground first).
-vec2 layerSegment(vec3 o, vec3 d, float maxDistance) {
+// The first stretch [t0, t1] of the ray inside the shell between the altitudes low and high,
+// clipped to [0, maxDistance]; t1 <= t0 when the ray never enters it (or meets the ground first).
+vec2 shellSegment(vec3 o, vec3 d, float maxDistance, float low, float high) {
     float ho = altitude(o);
-    vec2 top = intersectAltitude(o, d, u_cloudTop);
-    vec2 bottom = intersectAltitude(o, d, u_cloudBottom);
+    vec2 top = intersectAltitude(o, d, high);
+    vec2 bottom = intersectAltitude(o, d, low);
     vec2 ground = intersectAltitude(o, d, 0.0);
     float tGround = ground.x > 0.0 ? ground.x : 1e30;
     float t0, t1;
-    if (ho < u_cloudBottom) {          // below the layer: from the base upward
+    if (ho < low) {                    // below the shell: from its base upward
         if (bottom.y <= 0.0 || tGround < bottom.y) return vec2(0.0, -1.0);
         t0 = bottom.y;
         t1 = top.y;
-    } else if (ho <= u_cloudTop) {     // inside the layer
+    } else if (ho <= high) {           // inside the shell
         t0 = 0.0;
         t1 = bottom.x > 0.0 ? bottom.x : top.y;
-    } else {                           // above the layer: from the top downward
+    } else {                           // above the shell: from its top downward
         if (top.x <= 0.0) return vec2(0.0, -1.0);
         t0 = top.x;
         t1 = bottom.x > 0.0 ? bottom.x : top.y;
     }
     return vec2(max(t0, 0.0), min(t1, maxDistance));
+}
+
+// The first stretch of the ray inside the layer (shellSegment between its base and top).
+vec2 layerSegment(vec3 o, vec3 d, float maxDistance) {
+    return shellSegment(o, d, maxDistance, u_cloudBottom, u_cloudTop);
+}
+
+// The altitude of height fraction h of the layer.
+float layerAltitude(float h) {
+    return u_cloudBottom + h * (u_cloudTop - u_cloudBottom);
 }

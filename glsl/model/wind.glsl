@@ -4,7 +4,7 @@
 
 #include "params.glsl"
 
+// The host computes the drift once a frame (playground/wind.py): u_windOffset.
 vec3 windOffset() {
-    float a = radians(u_windDirection);
-    return vec3(sin(a), 0.0, -cos(a)) * u_windSpeed * u_time;
+    return u_windOffset;
 }

@@ -165,6 +165,8 @@ void main() {
     // one pixel of the group takes it: one loop for both kinds of step would light every
     // empty step of a group in which any pixel had found cloud.
 #if SKIP_EMPTY
+    segment.y = boundedSegment(ro, rd, segment).y;  // its end (the start stays: the same steps up to there)
+    LodScale lodAt = lodScale();  // the levels' per-ray constants
     float steps = 0.0;   // steps taken, in step_size lengths: a longer step counts as those it spans
     float budget = float(u_maxSteps);
     bool done = false;   // the ray exited early
@@ -190,19 +192,19 @@ void main() {
             steps += dtLong / u_stepSize;
             float ts = t + along * dtLong;
             // Judged at the primary steps' level of detail, which the steps after finding cloud read.
-            bound = cheapDensity(ro + rd * ts, noiseLod(ts)).y;
+            bound = cheapDensity(ro + rd * ts, noiseLod(ts, lodAt)).y;
             found = bound > u_skipDensity;
             t = found ? max(t, ts - (1.0 + along) * stepLength(ts)) : t + dtLong;
         }
         // Primary steps with the detail noise and the lighting, until a run of empty samples.
         int emptyRun = 0;
         while (steps < budget && t < segment.y && emptyRun < EMPTY_RUN_TO_LONG_STEPS && !done) {
-            float dt = min(primaryStep(t, bound, stepsCapped(t)), segment.y - t);
+            float dt = min(primaryStep(t, bound, stepsCapped(t, lodAt)), segment.y - t);
             steps += dt / u_stepSize;
             float ts = t + along * dt;
             vec3 p = ro + rd * ts;
             t += dt;
-            NoiseLod lod = noiseLod(ts);
+            NoiseLod lod = noiseLod(ts, lodAt);
             vec2 cheap = cheapDensity(p, lod);
             bool empty = cheap.y <= u_skipDensity;  // at most this dense: no detail, no lighting
             bound = cheap.y;

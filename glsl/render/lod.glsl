@@ -33,18 +33,37 @@ float pixelAngle() {
     return 2.0 * tan(radians(u_fov) * 0.5) * u_renderScale / u_resolution.y;
 }
 
-// The levels of a sample at distance t.
-NoiseLod noiseLod(float t) {
-#if LOD
-    float w = pixelAngle() * t;
+// The per-ray constants of the levels: the levels at distance 1 (log2 of the pixel's width there in
+// each volume's voxels), and so on. The march reads them at every step; computed once (lodScale),
+// a software rasteriser no longer pays a tangent, two divisions and two logarithms a sample.
+struct LodScale {
+    float base;        // log2(pixel angle / base voxel)
+    float detail;      // log2(pixel angle / detail voxel)
+    float fadeWidth;   // pixel angle / detail cell
+    float cappedFrom;  // the distance from which the detail level reaches CAPPED_STEP_LEVEL
+};
+
+LodScale lodScale() {
+    float angle = pixelAngle();
     float baseVoxel = u_baseScale / float(textureSize(u_baseNoise, 0).x);
     float detailVoxel = u_detailScale / float(textureSize(u_detailNoise, 0).x);
     float detailCell = u_detailScale / float(u_detailFrequency);
-    return NoiseLod(max(0.0, log2(w / baseVoxel)), max(0.0, log2(w / detailVoxel)),
-                    smoothstep(0.5, 1.0, w / detailCell));
+    float detail = log2(angle / detailVoxel);
+    return LodScale(log2(angle / baseVoxel), detail, angle / detailCell, exp2(CAPPED_STEP_LEVEL - detail));
+}
+
+// The levels of a sample at distance t.
+NoiseLod noiseLod(float t, LodScale s) {
+#if LOD
+    float level = log2(t);  // + log2(pixel angle / voxel): log2 of the footprint in voxels
+    return NoiseLod(max(0.0, level + s.base), max(0.0, level + s.detail), smoothstep(0.5, 1.0, t * s.fadeWidth));
 #else
     return FULL_DETAIL;
 #endif
+}
+
+NoiseLod noiseLod(float t) {
+    return noiseLod(t, lodScale());
 }
 
 // The light march's step count at a sample read at `lod`.
@@ -61,9 +80,9 @@ int lightStepsAt(NoiseLod lod) {
 // and clear in a gap, differs from its neighbour's below the size of a pixel: grain. Nearer,
 // the same differences span pixels and are the clouds' edges, which capping only blurs (and
 // pays for: a cap from 4 km, where the steps start to grow, cost 15 % of the default frame).
-bool stepsCapped(float t) {
+bool stepsCapped(float t, LodScale s) {
 #if LOD
-    return noiseLod(t).detail >= CAPPED_STEP_LEVEL;
+    return t >= s.cappedFrom;  // noiseLod(t, s).detail >= CAPPED_STEP_LEVEL
 #else
     return false;
 #endif

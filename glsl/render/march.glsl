@@ -76,6 +76,43 @@ float detailedDensity(vec3 p, float base) {
     return detailedDensity(p, base, FULL_DETAIL);
 }
 
+//: Height fraction added to densityTop against float rounding in it and in layerFraction
+//: (2.5 m of a 2.5 km layer).
+const float DENSITY_TOP_MARGIN = 1e-3;
+
+// The height fraction above which the density bound of the march's cheap samples
+// (densityBound, above) is at most `threshold` at every point, whatever the
+// weather map holds (0 where it is nowhere above it). That bound is
+//   erodeByDetail(saturate(N - (1 - dp)), detail_min(h)) <= erodeByDetail(dp, detailLeast())
+// (N <= 1), at most threshold where dp <= b*, and dp = shapedCoverage(c, h) heightGradient(type, h)
+// is at most the shaped coverage of the largest coverage noise (1) times the larger of the two
+// trapezoids (the type mixes them). The simulated weather reads the profile at h / b >= h: higher,
+// where it is no larger. Only the top is bounded: a ray then crosses the bounded part of the layer
+// in one stretch wherever it crosses the layer in one (they share the base).
+float densityTop(float threshold) {
+    if (threshold >= u_densityMultiplier) return 0.0;
+    float erosion = u_erosion * detailLeast();
+    float most = erosion + threshold / u_densityMultiplier * (1.0 - erosion);  // b*: the most dp at threshold
+    float cover = shapedCoverageBound(coverageFromNoise(1.0, u_coverage), 0.0, 1.0);
+    if (most >= cover) return 0.0;
+    float level = most / cover;  // the height gradient above which the bound can exceed threshold
+    float top = max(trapezoidTop(u_stratusGradient, level), trapezoidTop(u_cumulusGradient, level));
+    return min(top + DENSITY_TOP_MARGIN, 1.0);
+}
+
+// The part of the layer's stretch `segment` of the ray (ro, rd) that the long steps need to march:
+// below the height where the density bound falls to u_skipDensity everywhere (densityTop), what the
+// long steps count as empty; with HEIGHT_BOUND off, all of it. The march ends there (render/clouds.frag)
+// and keeps its start, so that it takes the same steps as before up to that end.
+vec2 boundedSegment(vec3 ro, vec3 rd, vec2 segment) {
+#if HEIGHT_BOUND
+    vec2 below = shellSegment(ro, rd, u_maxDistance, u_cloudBottom, layerAltitude(densityTop(u_skipDensity)));
+    return vec2(max(segment.x, below.x), min(segment.y, below.y));
+#else
+    return segment;
+#endif
+}
+
 // marchOpticalDepth (lighting/light_march.glsl) with the reference's density.
 float referenceOpticalDepth(vec3 p, vec3 sunDir) {
     return marchOpticalDepth(p, sunDir, false);
