@@ -40,6 +40,8 @@ struct Ambient {
     float mu;             // cos of the sun's zenith angle there
     vec3 sunTop;          // E T_atm at the layer's top
     ShadowFrame shadows;  // the cloud shadow map's frame
+    vec3 skyAbove;        // SKY_LIGHT L_above E tint: the open sky's light from above, before the cloud's
+    vec3 skyBelow;        // the same from below (read from the sky-ambient LUT once a ray, not a sample)
 };
 
 // The share of the diffuse sunlight that the octaves do not already carry: they follow the
@@ -50,9 +52,18 @@ float beyondOctaves(float tauSun) {
     return smoothstep(4.0, 32.0, tauSun);
 }
 
+// The open sky's light from above and below, times E and the tint (with the physical atmosphere).
+vec3 openSky(bool above) {
+#if ATMOSPHERE
+    return SKY_LIGHT * (above ? skyAboveRadiance() : skyBelowRadiance()) * sunRadiance() * u_skyAmbientTint;
+#else
+    return vec3(0.0);
+#endif
+}
+
 Ambient rayAmbient(vec3 p, vec3 sunDir, Sunlight light) {
     vec3 up = normalize(p - vec3(0.0, -u_planetRadius, 0.0));
-    return Ambient(max(dot(up, sunDir), 0.0), light.top, shadowFrame());
+    return Ambient(max(dot(up, sunDir), 0.0), light.top, shadowFrame(), openSky(true), openSky(false));
 }
 
 vec3 ambientRadiance(Ambient a, vec3 p, float h) {
@@ -60,10 +71,9 @@ vec3 ambientRadiance(Ambient a, vec3 p, float h) {
 #if ATMOSPHERE
     vec2 tau = cloudShadowDepths(a.shadows, p);
     float t = cloudDiffuseTransmittance(tau.x * a.mu);
-    vec3 e = sunRadiance() * u_skyAmbientTint;
-    vec3 above = SKY_LIGHT * skyAboveRadiance() * e * t
+    vec3 above = a.skyAbove * t
                  + SUN_LIGHT * a.mu / PI * a.sunTop * max(t - exp(-tau.x), 0.0) * beyondOctaves(tau.x) * u_skyAmbientTint;
-    vec3 below = SKY_LIGHT * skyBelowRadiance() * e * cloudDiffuseTransmittance((tau.y - tau.x) * a.mu);
+    vec3 below = a.skyBelow * cloudDiffuseTransmittance((tau.y - tau.x) * a.mu);
     return 0.5 * (above + below);
 #else
     return SKY_LIGHT * u_ambientColor * u_ambientStrength * mix(u_ambientBottom, 1.0, h);
@@ -72,5 +82,5 @@ vec3 ambientRadiance(Ambient a, vec3 p, float h) {
 
 // Out of any cloud: the clear sky's ambient light at p (or the teaching model's constant).
 vec3 ambientRadiance(vec3 p, float h) {
-    return ambientRadiance(Ambient(1.0, vec3(0.0), shadowFrame()), p, h);
+    return ambientRadiance(Ambient(1.0, vec3(0.0), shadowFrame(), openSky(true), openSky(false)), p, h);
 }
