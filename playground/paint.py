@@ -77,8 +77,8 @@ def resized(layer: np.ndarray, size: int) -> np.ndarray:
 
 def map_texel(values: Mapping[str, Any], time: float, xz: tuple[float, float], size: int) -> tuple[float, float]:
     """The weather map's texel position (x then y, in texels) that the cloud model reads at world (x, z):
-    the host's copy of ``weatherAt`` in glsl/model/coverage.glsl and ``windOffset`` in glsl/model/wind.glsl
-    (the noise drifts with the wind; the simulated weather's map is read where it is)."""
+    the host's copy of ``weatherAt`` in glsl/model/coverage.glsl, under the drift the shaders read
+    (playground/wind.py; the noise drifts with the wind; the simulated weather's map is read where it is)."""
     x, z = float(xz[0]), float(xz[1])
     if values["weather"] != "simulated":
         dx, _, dz = wind_offset(values, time)
