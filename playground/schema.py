@@ -24,7 +24,7 @@ from __future__ import annotations
 import difflib
 import math
 from dataclasses import dataclass, field
-from typing import Any, Iterable, Mapping
+from typing import Any, Callable, Iterable, Mapping
 
 from .errors import PlaygroundError
 
@@ -494,14 +494,45 @@ def parse_assignments(items: Iterable[str], where: str = "--set") -> dict[str, A
 
 
 def uniforms(values: Mapping[str, Any]) -> dict[str, Any]:
-    """GLSL uniform name -> value for moderngl, for every uniform parameter."""
+    """GLSL uniform name -> value for moderngl, for every uniform parameter and every derived one."""
     out = {}
     for p in PARAMS:
         if p.kind != "uniform":
             continue
         v = values[p.name]
         out[p.glsl_name] = p.choices.index(v) if p.type == "choice" else v
+    out.update({name: value(values) for _, name, value, _ in DERIVED_UNIFORMS})
     return out
+
+
+def _inverse(x: float) -> float:
+    """1 / x, and 0 where x is 0 (a term off at 0, compiled out where it would divide)."""
+    return 1.0 / x if x else 0.0
+
+
+def _trapezoid_inverse(g) -> tuple[float, float]:
+    """The reciprocals of a height gradient's rise and fall widths, as model/height_gradient.glsl's
+    trapezoid widens them (at least 1e-4: a step rather than a division by 0)."""
+    return (1.0 / (max(g[1], g[0] + 1e-4) - g[0]), 1.0 / (max(g[3], g[2] + 1e-4) - g[2]))
+
+
+#: Uniforms derived from the parameters: the reciprocals the model multiplies by at every sample. A
+#: software rasteriser pays a division several times a multiplication, and nothing hoists a uniform's
+#: reciprocal out of a shader's loop (the clouds pass at 640x360: 12 % of its time).
+#: (GLSL type, name, value from the parameters, comment)
+DERIVED_UNIFORMS: tuple[tuple[str, str, Callable[[Mapping[str, Any]], Any], str], ...] = (
+    ("float", "u_layerThicknessInverse", lambda v: _inverse(v["cloud_top"] - v["cloud_bottom"]),
+     "1 / (cloud_top - cloud_bottom) [1/m]"),
+    ("float", "u_coverageScaleInverse", lambda v: _inverse(v["coverage_scale"]), "1 / coverage_scale [1/m]"),
+    ("float", "u_coverageSoftnessInverse", lambda v: _inverse(v["coverage_softness"]), "1 / coverage_softness"),
+    ("float", "u_baseScaleInverse", lambda v: _inverse(v["base_scale"]), "1 / base_scale [1/m]"),
+    ("float", "u_detailBillowHeightInverse", lambda v: _inverse(v["detail_billow_height"]),
+     "1 / detail_billow_height (0 at 0)"),
+    ("vec2", "u_stratusGradientInverse", lambda v: _trapezoid_inverse(v["stratus_gradient"]),
+     "1 / the stratus gradient's rise and fall widths"),
+    ("vec2", "u_cumulusGradientInverse", lambda v: _trapezoid_inverse(v["cumulus_gradient"]),
+     "1 / the cumulus gradient's rise and fall widths"),
+)
 
 
 def defines(values: Mapping[str, Any]) -> dict[str, int]:
@@ -546,6 +577,8 @@ def glsl_declarations() -> str:
             if p.kind == "uniform":
                 unit = f" [{p.unit}]" if p.unit else ""
                 lines.append(f"uniform {p.glsl_type} {p.glsl_name};  // {p.doc}{unit}")
+    lines.append("\n// ---- derived from the parameters (schema.DERIVED_UNIFORMS) ----")
+    lines += [f"uniform {kind} {name};  // {doc}" for kind, name, _, doc in DERIVED_UNIFORMS]
     return "\n".join(lines) + "\n"
 
 

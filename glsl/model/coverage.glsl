@@ -17,9 +17,9 @@ uniform sampler2D u_weatherMap;
 // The simulated weather (WEATHER_SIMULATED) moves its clouds with the wind itself: its map is read where it is.
 vec2 weatherUv(vec2 xz) {
 #if WEATHER == WEATHER_SIMULATED
-    return xz / u_coverageScale;
+    return xz * u_coverageScaleInverse;
 #else
-    return (xz - windOffset().xz) / u_coverageScale;
+    return (xz - windOffset().xz) * u_coverageScaleInverse;
 #endif
 }
 
@@ -28,7 +28,7 @@ vec4 weatherAt(vec2 xz) {
 }
 
 float coverageFromNoise(float n, float coverage) {
-    return coverage <= 0.0 ? 0.0 : saturate((n - (1.0 - coverage)) / u_coverageSoftness);
+    return coverage <= 0.0 ? 0.0 : saturate((n - (1.0 - coverage)) * u_coverageSoftnessInverse);
 }
 
 float coverageAt(vec2 xz) {

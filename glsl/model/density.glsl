@@ -41,7 +41,7 @@ float dimensionalProfile(vec3 p) {
 
 // The base shape at mip level `level` of the base volume (0: full resolution).
 float baseShape(vec3 p, float level) {
-    vec4 n = textureLod(u_baseNoise, (p - windOffset()) / u_baseScale, level);
+    vec4 n = textureLod(u_baseNoise, (p - windOffset()) * u_baseScaleInverse, level);
     float worleyFbm = dot(n.gba, vec3(0.625, 0.25, 0.125));
     return saturate(remap(n.r, worleyFbm - 1.0, 1.0, 0.0, 1.0));
 }

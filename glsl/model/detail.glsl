@@ -41,7 +41,7 @@ const NoiseLod FULL_DETAIL = NoiseLod(0.0, 0.0, 0.0);
 // The detail noise d (or a statistic of it) at height fraction h: inverted at the base, itself above.
 float billowed(float d, float h) {
 #if DETAIL_BILLOWS
-    return mix(1.0 - d, d, saturate(h / u_detailBillowHeight));
+    return mix(1.0 - d, d, saturate(h * u_detailBillowHeightInverse));
 #else
     return d;
 #endif

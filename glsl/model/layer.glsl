@@ -16,7 +16,7 @@ float altitude(vec3 p) {
 
 // Height fraction h in [0, 1] of p inside the layer (outside the layer: < 0 or > 1).
 float layerFraction(vec3 p) {
-    return (altitude(p) - u_cloudBottom) / (u_cloudTop - u_cloudBottom);
+    return (altitude(p) - u_cloudBottom) * u_layerThicknessInverse;
 }
 
 // The two ray parameters (t0 <= t1) where o + t d crosses the sphere of altitude h,

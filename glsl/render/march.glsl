@@ -96,7 +96,8 @@ float densityTop(float threshold) {
     float cover = shapedCoverageBound(coverageFromNoise(1.0, u_coverage), 0.0, 1.0);
     if (most >= cover) return 0.0;
     float level = most / cover;  // the height gradient above which the bound can exceed threshold
-    float top = max(trapezoidTop(u_stratusGradient, level), trapezoidTop(u_cumulusGradient, level));
+    float top = max(trapezoidTop(u_stratusGradient, u_stratusGradientInverse, level),
+                    trapezoidTop(u_cumulusGradient, u_cumulusGradientInverse, level));
     return min(top + DENSITY_TOP_MARGIN, 1.0);
 }
 
