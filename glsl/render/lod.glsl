@@ -35,7 +35,7 @@ float pixelAngle() {
 
 // The per-ray constants of the levels: the levels at distance 1 (log2 of the pixel's width there in
 // each volume's voxels), and so on. The march reads them at every step; computed once (lodScale),
-// a software rasteriser no longer pays a tangent, two divisions and two logarithms a sample.
+// a software rasteriser no longer pays a tangent, the divisions and one of two logarithms a sample.
 struct LodScale {
     float base;        // log2(pixel angle / base voxel)
     float detail;      // log2(pixel angle / detail voxel)
@@ -62,6 +62,7 @@ NoiseLod noiseLod(float t, LodScale s) {
 #endif
 }
 
+// The levels at distance t, the constants found anew (for a lone sample).
 NoiseLod noiseLod(float t) {
     return noiseLod(t, lodScale());
 }
