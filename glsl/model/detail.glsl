@@ -41,7 +41,7 @@ const NoiseLod FULL_DETAIL = NoiseLod(0.0, 0.0, 0.0);
 // The detail noise d (or a statistic of it) at height fraction h: inverted at the base, itself above.
 float billowed(float d, float h) {
 #if DETAIL_BILLOWS
-    return mix(1.0 - d, d, saturate(h / u_detailBillowHeight));
+    return mix(1.0 - d, d, saturate(h * u_detailBillowHeightInverse));
 #else
     return d;
 #endif
@@ -77,6 +77,16 @@ float detailMeanAt(float h) {
 float detailMinimumAt(float h) {
 #if DETAIL_BILLOWS
     return min(billowed(u_detailMinimum, h), billowed(u_detailMaximum, h));
+#else
+    return u_detailMinimum;
+#endif
+}
+
+// The least detailMinimumAt(h) over all heights: a blend of 1 - d and d lies between them, so
+// with the billows it is the least of the detail's minimum and its inverted maximum.
+float detailLeast() {
+#if DETAIL_BILLOWS
+    return min(u_detailMinimum, 1.0 - u_detailMaximum);
 #else
     return u_detailMinimum;
 #endif
