@@ -47,14 +47,22 @@ float lightVolumeDepth(vec3 p) {
 }
 
 // The optical depth toward the sun from p: the first u_lightDetailSteps steps marched with the
-// detail, the rest from the volume (the whole march at `steps` outside it).
+// detail, the rest from the volume (the whole march at `steps` outside it). One march serves both:
+// llvmpipe runs an `if` body for its whole group of pixels whenever one pixel of the group takes it
+// (and even when none does), so an early return into the whole march outside the volume cost every
+// lit sample the whole march, and the volume saved nothing (the frame was 5 % slower with it). A loop
+// runs as long as its longest pixel needs: a group inside the volume marches its detailed steps alone.
 float lightOpticalDepth(vec3 p, vec3 sunDir, int steps, NoiseLod lod) {
     float far = lightVolumeDepth(p);
-    if (far < 0.0) return marchOpticalDepth(p, sunDir, true, steps, lod);
-    float ds = u_lightMarchLength / float(u_lightSteps);
+    bool inside = far >= 0.0;
+    int n = inside ? u_lightSteps : steps;
+    int detailed = min(u_lightDetailSteps, n);
+    int marched = inside ? detailed : n;
+    float ds = u_lightMarchLength / float(n);
     float tau = 0.0;
-    int near = min(u_lightDetailSteps, u_lightSteps);
-    for (int j = 0; j < near; ++j)
+    for (int j = 0; j < detailed; ++j)
         tau += cloudDensity(p + sunDir * ((float(j) + 0.5) * ds), lod);
-    return tau * (u_sigmaS + u_sigmaA) * ds + far;
+    for (int j = detailed; j < marched; ++j)
+        tau += cheapCloudDensity(p + sunDir * ((float(j) + 0.5) * ds), lod);
+    return tau * (u_sigmaS + u_sigmaA) * ds + max(far, 0.0);
 }
