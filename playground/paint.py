@@ -10,7 +10,6 @@ is refused with one line.
 from __future__ import annotations
 
 import io
-import math
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -18,6 +17,7 @@ import numpy as np
 
 from .errors import PlaygroundError
 from .files import atomic_write
+from .wind import wind_offset
 
 NEUTRAL = 128
 CHANNELS = {"coverage": 0, "type": 1}
@@ -77,13 +77,12 @@ def resized(layer: np.ndarray, size: int) -> np.ndarray:
 
 def map_texel(values: Mapping[str, Any], time: float, xz: tuple[float, float], size: int) -> tuple[float, float]:
     """The weather map's texel position (x then y, in texels) that the cloud model reads at world (x, z):
-    the host's copy of ``weatherAt`` in glsl/model/coverage.glsl and ``windOffset`` in glsl/model/wind.glsl
-    (the noise drifts with the wind; the simulated weather's map is read where it is)."""
+    the host's copy of ``weatherAt`` in glsl/model/coverage.glsl, under the drift the shaders read
+    (playground/wind.py; the noise drifts with the wind; the simulated weather's map is read where it is)."""
     x, z = float(xz[0]), float(xz[1])
     if values["weather"] != "simulated":
-        a = math.radians(values["wind_direction"])
-        drift = values["wind_speed"] * time
-        x, z = x - math.sin(a) * drift, z + math.cos(a) * drift
+        dx, _, dz = wind_offset(values, time)
+        x, z = x - dx, z - dz
     scale = values["coverage_scale"]
     return (x / scale % 1.0) * size, (z / scale % 1.0) * size
 
