@@ -345,6 +345,10 @@ PARAMS: tuple[Param, ...] = (
     _p("max_distance", "float", 80000.0, "march", "Farthest distance from the camera the march reaches.", 1000.0, 500000.0, unit="m", log=True),
     _p("light_steps", "int", 6, "march", "Steps of the march toward the sun at each sample.", 1, 32),
     _p("light_march_length", "float", 1800.0, "march", "Length of the march toward the sun.", 50.0, 20000.0, unit="m", log=True),
+    _p("light_beyond_march", "bool", False, "march",
+       "The sun's optical depth past the light march's end, from the cloud shadow map (one fetch): a low sun's ray "
+       "crosses tens of kilometres of the layer, far beyond light_march_length (off: the march alone; no effect "
+       "without cloud_shadows or outside the map's region).", kind="define"),
     _p("lod", "bool", True, "march",
        "Level of detail by distance: the noise is read from pre-filtered (mipmap) levels chosen from the sample's "
        "footprint (the pixel's width and the step's length), the detail fades to its mean where its cells are smaller "

@@ -29,12 +29,14 @@ if TYPE_CHECKING:  # pragma: no cover
 
 #: What the tracer does not read: the display (the present pass's settings, and which image the frame
 #: shows: switching between the split and the difference view keeps the sums), the real-time march's
-#: resolution and host settings, and the real-time lighting model's approximations (the truth is what
+#: resolution and host settings, the march toward the sun (the tracer's shadow rays cross the whole
+#: layer), and the real-time lighting model's approximations (the truth is what
 #: they approximate).
 NOT_TRACED = ("exposure", "tone_mapping", "upsample_filter", "view", "render_scale", "taa_frames", "render_mode",
               "truth_difference_scale", "target_frame_ms",
               "ms_model", "ms_slab_depth", "ms_escape_depth", "ms_octaves", "ms_a", "ms_b", "ms_c", "powder",
-              "space_skipping", "light_volume", "light_volume_size", "light_volume_extent")
+              "space_skipping", "light_volume", "light_volume_size", "light_volume_extent",
+              "light_steps", "light_march_length", "light_detail_steps")
 #: Rec. 709 luminance weights: what compare's error measures and the difference view compare.
 LUMINANCE = np.array([0.2126, 0.7152, 0.0722], np.float32)
 

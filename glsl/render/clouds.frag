@@ -38,6 +38,7 @@
 #include "../lighting/sunlight.glsl"
 #include "../lighting/light_march.glsl"
 #include "../lighting/light_volume.glsl"
+#include "../lighting/light_beyond_march.glsl"
 #include "../lighting/cloud_phase.glsl"
 #include "../lighting/multiple_scattering.glsl"
 #include "../lighting/ambient.glsl"
@@ -227,9 +228,9 @@ void main() {
             float tauSun = 0.0;
   #else
     #if LIGHT_VOLUME
-            float tauSun = rho > 0.0 ? lightOpticalDepth(p, sunDir, lightStepsAt(lod), lod) : 0.0;
+            float tauSun = rho > 0.0 ? lightOpticalDepth(p, sunDir, lightStepsAt(lod), lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
     #else
-            float tauSun = rho > 0.0 ? marchOpticalDepth(p, sunDir, true, lightStepsAt(lod), lod) : 0.0;
+            float tauSun = rho > 0.0 ? marchOpticalDepth(p, sunDir, true, lightStepsAt(lod), lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
     #endif
   #endif
             float before = state.a;

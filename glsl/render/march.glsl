@@ -24,6 +24,7 @@
 #include "params.glsl"
 #include "../model/density.glsl"
 #include "../lighting/light_march.glsl"
+#include "../lighting/light_beyond_march.glsl"
 
 // Length of the primary step that starts at distance t from the camera.
 float stepLength(float t) {
@@ -76,7 +77,8 @@ float detailedDensity(vec3 p, float base) {
     return detailedDensity(p, base, FULL_DETAIL);
 }
 
-// marchOpticalDepth (lighting/light_march.glsl) with the reference's density.
+// marchOpticalDepth (lighting/light_march.glsl) with the reference's density, and what lies beyond
+// the march (lighting/light_beyond_march.glsl).
 float referenceOpticalDepth(vec3 p, vec3 sunDir) {
-    return marchOpticalDepth(p, sunDir, false);
+    return marchOpticalDepth(p, sunDir, false) + beyondMarchOpticalDepth(p, sunDir);
 }
