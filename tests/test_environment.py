@@ -93,6 +93,36 @@ def test_the_shadow_map_front_is_where_the_ray_meets_cloud_not_a_sample_of_its_g
     assert error < 0.05, error
 
 
+#: A low sun and a short light march: most of the sun's path through the layer lies past the march.
+BEYOND = dict(SHADOW, sun_elevation=10.0, light_march_length=500.0, light_beyond_march=True)
+
+
+def marched(point: str) -> str:
+    """The light march's optical depth toward the sun from `point` (64 steps, full detail)."""
+    return f"marchOpticalDepth({point}, sunDirection(), false, 64, FULL_DETAIL)"
+
+
+def test_the_sun_past_the_light_march_is_the_shadow_maps_optical_depth_at_its_end():
+    """Mid-layer points on the map's texel rays, sun 10 degrees up (a 7 km path through half the
+    layer), a 500 m light march: exp(-(march + tau_shadow(p + L l))) against a 1024-step march
+    across the whole layer. Measured: mean error 0.0112 (the map's mean extinction over a span);
+    the march alone (light_beyond_march off) 0.0348; planted, the map read at p instead of the
+    march's end (the march's cloud counted twice) 0.0250."""
+    r = renderer()
+    values = fast_values(**BEYOND)
+    r.render(values, (16, 16))
+    i, j = np.meshgrid(np.arange(32.0), np.arange(32.0))
+    inputs = dict(i=i.ravel(), j=j.ravel(), h=0.5 * (values["cloud_bottom"] + values["cloud_top"]))
+    p = "shadowTexelPoint(i, j, h)"
+    includes = ["direct_sun_march.glsl", "lighting/light_march.glsl", "lighting/light_beyond_march.glsl"]
+    want = probe(r, f"directSunTransmittance({p}, 1024)", includes, **inputs)
+    got = probe(r, f"exp(-({marched(p)} + beyondMarchOpticalDepth({p}, sunDirection())))", includes, **inputs)
+    alone = probe(r, f"exp(-{marched(p)})", includes, **inputs)
+    assert 0.15 < np.mean(want < 0.9) < 0.95, np.mean(want < 0.9)  # shadow and light both
+    error, error_alone = np.abs(got - want).mean(), np.abs(alone - want).mean()
+    assert error < 0.017 and error_alone > 2 * error, (error, error_alone)  # 0.0112; planted 0.0250
+
+
 # ---- numpy helpers -------------------------------------------------------------------------------------
 
 def sun_direction(values) -> np.ndarray:
