@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from playground import cli
-from playground.compare import BLOCK, errors, luminance
+from playground.compare import BLOCK, errors, luminance, truth_key
 
 from render_helpers import fast_values, renderer
 
@@ -61,6 +61,26 @@ def test_truth_restarts_when_a_parameter_changes():
     assert truth.samples == 1  # kept at 4 by a tracer that ignored the change
     r.render(fast_values(render_mode="path-traced", coverage=0.3, exposure=2.0), (16, 9), frame=4)
     assert truth.samples == 2  # exposure is the present pass's alone
+
+
+def test_the_light_march_leaves_the_truth_and_its_cache_alone():
+    """The tracer's shadow rays cross the whole layer: the real-time light march's settings change
+    neither its image (bit for bit) nor its sums (the samples go on) nor compare's cache key, so a
+    measurement of them reuses one truth. Planted: light_steps left out of NOT_TRACED, the samples
+    restart at 1 (kept: 2) and the key changes."""
+    r = renderer()
+    truth = r.pass_named("truth")
+    values = fast_values(render_mode="path-traced", light_beyond_march=False)
+    march = dict(light_steps=32, light_march_length=20000.0, light_detail_steps=32, light_beyond_march=True)
+    r.render(values, (16, 9), frame=0)
+    first = r.read_float("resolved").copy()
+    r.render({**values, **march}, (16, 9), frame=1)
+    assert truth.samples == 2
+    r.render({**values, "coverage": 0.3}, (16, 9), frame=2)  # a traced change: the sums restart
+    r.render({**values, **march}, (16, 9), frame=0)
+    assert truth.samples == 1
+    np.testing.assert_array_equal(r.read_float("resolved"), first)
+    assert truth_key(values, (16, 9), 4) == truth_key({**values, **march}, (16, 9), 4)
 
 
 def test_render_truth_writes_linear_radiance_npy(tmp_path):
