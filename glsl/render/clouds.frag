@@ -186,24 +186,21 @@ void main() {
     float steps = 0.0;   // steps taken, in step_size lengths: a longer step counts as those it spans
     float budget = float(u_maxSteps);
     bool done = false;   // the ray exited early
-    float cellsRead = t; // where the cells the space skipping has read end (SPACE_SKIPPING)
     for (int span = 0; span < u_maxSteps && steps < budget && t < segment.y && !done; ++span) {
+  #if SPACE_SKIPPING
+        // Cells whose bound is at most u_skipDensity along the ray are crossed in one step, once a
+        // span: where the ray starts and where it leaves cloud (render/space_skipping.glsl). Not at
+        // every long step: llvmpipe runs the walk's `if` for its whole group of pixels at every step
+        // whenever one pixel of the group needs it, and the walk cost more than the steps it saved.
+        vec2 walk = walkEmptyCells(ro, rd, t, segment.y);
+        steps += (walk.x - t) / u_stepSize;
+        t = walk.x;
+  #endif
         // Long steps through empty space, on the cheap density, until a sample finds
         // cloud; then the step back: the primary steps start one step before that sample.
         bool found = false;
         float bound = 0.0;  // the last sample's density bound, which caps the next primary step
         while (steps < budget && t < segment.y && !found) {
-  #if SPACE_SKIPPING
-            // Cells whose bound is at most u_skipDensity along the ray are crossed in one step; the
-            // first that is not is read once, not at each long step in it (render/space_skipping.glsl).
-            if (t >= cellsRead) {
-                vec2 walk = walkEmptyCells(ro, rd, t, segment.y);
-                steps += (walk.x - t) / u_stepSize;
-                t = walk.x;
-                cellsRead = walk.y;
-                if (t >= cellsRead) continue;
-            }
-  #endif
             float dtLong = min(stepLength(t) * u_emptyStepFactor, segment.y - t);
             steps += dtLong / u_stepSize;
             float ts = t + along * dtLong;
