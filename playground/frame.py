@@ -119,7 +119,9 @@ class PresentPass(Pass):
         # A float output (--out FILE.npy) receives linear radiance: no exposure, tone mapping or sRGB.
         linear = frame is not None and frame.output.color_attachments[0].dtype == "f4"
         mode = values["render_mode"]
-        return {"UPSAMPLE": int(upsample), "LINEAR_OUTPUT": int(linear), "BACKGROUND": int(_background(values)),
+        separable = frame is not None and "upsample_rows" in frame.textures
+        return {"UPSAMPLE": int(upsample), "SEPARABLE_UPSAMPLE": int(upsample and separable),
+                "LINEAR_OUTPUT": int(linear), "BACKGROUND": int(_background(values)),
                 "SPLIT_VIEW": int(mode == "split"), "DIFFERENCE_VIEW": int(mode == "difference")}
 
     def extra_uniforms(self, renderer: "Renderer", frame: Frame, first_unit: int) -> dict[str, Any]:
@@ -160,6 +162,12 @@ def _resolved(values: Mapping[str, Any]) -> bool:
 
 def _upscaled(values: Mapping[str, Any]) -> bool:
     return _real_time(values) and upscaling(values)
+
+
+def _separable_upsample(values: Mapping[str, Any]) -> bool:
+    """A reduced clouds pass upsampled by Catmull-Rom (alone or guiding the edge-aware filter)."""
+    return (_real_time(values) and RENDER_SCALES[values["render_scale"]] > 1
+            and values["upsample_filter"] in ("catmull-rom", "edge-aware"))
 
 
 def default_passes() -> list[Pass]:
@@ -219,7 +227,11 @@ def default_passes() -> list[Pass]:
              inputs={**shadow, **transmittance, "u_skyViewLut": "sky_view_lut", "u_skyAmbientLut": "sky_ambient_lut",
                      "u_aerialPerspectiveLut": "aerial_perspective_lut"},
              size=Size.OUTPUT, cached=True, enabled=_background, filter=moderngl.NEAREST),
+        # The first pass of the separable upsample of a reduced clouds pass (render/upsample.glsl).
+        Pass("upsample_rows", "render/upsample_rows.frag", inputs={"u_clouds": "resolve"}, size=Size.ROWS,
+             enabled=_separable_upsample, filter=moderngl.NEAREST),
         PresentPass("present", "render/present.frag",
-                    inputs={"u_clouds": "resolve", "u_truth": "truth_mean", "u_background": "background"},
+                    inputs={"u_clouds": "resolve", "u_truth": "truth_mean", "u_background": "background",
+                            "u_upsampleRows": "upsample_rows"},
                     size=Size.OUTPUT, dtype="f1"),
     ]

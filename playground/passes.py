@@ -188,6 +188,7 @@ class Size:
 
     OUTPUT = "output"   # the output frame's size
     RENDER = "render"   # the clouds pass's size (the output's, or half or quarter of it)
+    ROWS = "rows"       # the output's width and the clouds pass's height (a separable upsample's first pass)
 
 
 @dataclass
@@ -239,6 +240,8 @@ class Pass:
             return tuple(frame.size)
         if self.size == Size.RENDER:
             return tuple(frame.render_size)
+        if self.size == Size.ROWS:
+            return (frame.size[0], frame.render_size[1])
         if callable(self.size):
             return tuple(self.size(frame.values))
         return tuple(self.size)

@@ -260,3 +260,28 @@ def test_reduced_resolution_keeps_cloud_edges(r, edges, scale, bound_mae, bound_
             assert mae <= bound_mae, mae
     assert sharpness["edge-aware"] >= bound_sharpness, sharpness
     assert sharpness["edge-aware"] > sharpness["bilinear"] + 0.05, sharpness
+
+
+@pytest.mark.parametrize("scale, upsample_filter", [("quarter", "edge-aware"), ("half", "edge-aware"),
+                                                     ("quarter", "catmull-rom")])
+def test_the_separable_upsample_is_the_one_pass_upsample(scale, upsample_filter):
+    """The rows pass and the present pass's four fetches along y (render/upsample.glsl's
+    catmullRomSumFromRows) give the one-pass Catmull-Rom sum of 16 texels, but for float rounding:
+    measured 2.2e-7 of the image's largest radiance (quarter, edge-aware). Planted: the rows pass
+    reading one row up (int(gl_FragCoord.y) + 1): 0.41; the weights along y reversed: 0.45."""
+    from playground.still import render_radiance
+
+    values = fast_values(render_scale=scale, upsample_filter=upsample_filter, max_distance=30000.0, max_steps=400,
+                         step_size=150.0)
+    one_pass = Renderer(context())
+    one_pass.pass_named("upsample_rows").enabled = lambda v: False
+    separable = Renderer(context())
+    try:
+        a = render_radiance(one_pass, values, (64, 36), spp=1)
+        b = render_radiance(separable, values, (64, 36), spp=1)
+        assert "upsample_rows" in separable._last.textures and "upsample_rows" not in one_pass._last.textures
+    finally:
+        one_pass.release()
+        separable.release()
+    assert a.max() > 0.1
+    assert float(np.abs(a - b).max()) <= 1e-5 * float(a.max())

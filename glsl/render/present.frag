@@ -28,6 +28,7 @@
 #include "truth_display.glsl"
 
 uniform sampler2D u_clouds;      // the resolved window at the render resolution
+uniform sampler2D u_upsampleRows; // its rows interpolated along x at the output width (SEPARABLE_UPSAMPLE)
 uniform sampler2D u_background;  // L0 at the output resolution (render/background.frag)
 
 out vec4 o_color;
@@ -46,7 +47,8 @@ vec3 displayed(vec3 radiance) {
     return encodeSrgb(radiance);
 }
 
-// UPSAMPLE (set by the pipeline): 1 when the clouds pass is at half or quarter resolution.
+// UPSAMPLE (set by the pipeline): 1 when the clouds pass is at half or quarter resolution;
+// SEPARABLE_UPSAMPLE: 1 when the rows pass ran (the Catmull-Rom and edge-aware filters).
 // A define, not a test of u_renderScale: llvmpipe still paid for the upsample behind that
 // uniform test at full resolution (4.2 against 1.5 ms at 320x180).
 vec4 cloudsAt(vec2 fragCoord) {
@@ -54,7 +56,16 @@ vec4 cloudsAt(vec2 fragCoord) {
     return texelFetch(u_clouds, ivec2(fragCoord), 0);
 #else
     vec2 pos = fragCoord / u_renderScale;
-  #if UPSAMPLE_FILTER == UPSAMPLE_FILTER_EDGE_AWARE
+  #if SEPARABLE_UPSAMPLE
+    // The Catmull-Rom sum from the rows pass (render/upsample_rows.frag): 4 fetches, not 16.
+    Nearest n = nearestTexels(u_clouds, pos);
+    vec4 guide = clampToNearest(catmullRomSumFromRows(u_upsampleRows, pos, int(fragCoord.x)), n);
+    #if UPSAMPLE_FILTER == UPSAMPLE_FILTER_EDGE_AWARE
+    return edgeAwareBlend(guide, n);
+    #else
+    return guide;
+    #endif
+  #elif UPSAMPLE_FILTER == UPSAMPLE_FILTER_EDGE_AWARE
     return upsampleEdgeAware(u_clouds, pos);
   #elif UPSAMPLE_FILTER == UPSAMPLE_FILTER_CATMULL_ROM
     return upsampleCatmullRom(u_clouds, pos);
