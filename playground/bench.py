@@ -357,6 +357,7 @@ def run_bench(args) -> int:
     """``playground bench``: print the ladder's table; write the JSON and each rung's image."""
     from tqdm import tqdm
 
+    from .compare import truth_cache_dir
     from .options import SPP_RANGE, parse_count, parse_size, values_from_args
     from .gl import headless_context
     from .pipeline import save_png
@@ -381,7 +382,7 @@ def run_bench(args) -> int:
                 bar.set_description(name)
                 bar.update(1)
 
-            results = run_ladder(ctx, values, size, frames, progress, truth_spp, Path(args.truth_cache))
+            results = run_ladder(ctx, values, size, frames, progress, truth_spp, truth_cache_dir(args.truth_cache))
 
     sys.stdout.write(table(results))
     if truth_spp:

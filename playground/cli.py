@@ -33,6 +33,13 @@ from .options import (DEFAULT_SIZE, SPP_RANGE, TIME_RANGE, TIMEOUT_RANGE, parse_
                       parse_size as _size, values_from_args)
 from .still import render_radiance, render_still, save_npy
 
+def _add_truth_cache(p: argparse.ArgumentParser) -> None:
+    """--truth-cache, of every command that traces the truth (compare.truth_cache_dir reads it)."""
+    p.add_argument("--truth-cache", default="out/truth", metavar="DIR",
+                   help="folder where the truth of each view is kept as .npz and read back (default out/truth; "
+                        "'' traces every time)")
+
+
 def _add_scene_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--preset", metavar="NAME|FILE", help=f"a preset name from presets/ or a .toml file (default: {presets.DEFAULT_PRESET})")
     p.add_argument("--set", action="append", nargs="+", metavar="NAME=VALUE", help="override parameters ('playground params' lists them)")
@@ -88,8 +95,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--truth-spp", default="64", metavar="N",
                        help="samples per pixel of the path-traced truth each rung is measured against, traced at a "
                             "quarter of each side (default 64; 0: no truth column)")
-    bench.add_argument("--truth-cache", default="out/truth", metavar="DIR",
-                       help="folder that keeps the traced truth between runs (default out/truth)")
+    _add_truth_cache(bench)
 
     figures = sub.add_parser("figures", help="draw the talk's figures from the project's own code, as PNG")
     figures.add_argument("--out", default=str(DEFAULT_OUT), metavar="DIR", help=f"folder for NAME.png (default {DEFAULT_OUT})")
@@ -110,9 +116,7 @@ def build_parser() -> argparse.ArgumentParser:
                          help="the real-time side's march: converged (default: every step step_size, 32 light steps, "
                               "nothing skipped) or as-set (the preset's own, its discretisation included)")
     compare.add_argument("--json", metavar="FILE", help="write the rows (term, rmse, bias, worst_block, noise) as JSON")
-    compare.add_argument("--truth-cache", default="out/truth", metavar="DIR",
-                         help="folder where the truth of each view is kept as .npz and read back (default out/truth; "
-                              "'' traces every time)")
+    _add_truth_cache(compare)
     compare.add_argument("--out-dir", default="out/compare", help="folder for the side-by-side and difference PNGs "
                                                                   "(default out/compare)")
 
@@ -125,8 +129,7 @@ def build_parser() -> argparse.ArgumentParser:
     fit.add_argument("--spp", default="512", help="the truth's samples per pixel (default 512)")
     fit.add_argument("--block", default="8", help="pixels per side of the compared blocks (default 8)")
     fit.add_argument("--trials", default="60", help="most real-time trials of the search (default 60)")
-    fit.add_argument("--truth-cache", default="out/truth", metavar="DIR",
-                     help="folder where the truth of each view is kept (default out/truth)")
+    _add_truth_cache(fit)
     fit.add_argument("--out", default="presets/fitted.toml", metavar="FILE",
                      help="the preset written: the first view's with the fitted values (default presets/fitted.toml)")
 

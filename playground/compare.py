@@ -35,7 +35,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from . import presets, schema
+from . import presets
 from .errors import PlaygroundError
 from .files import atomic_write
 from .truth import LUMINANCE
@@ -141,6 +141,11 @@ def truth_key(values: Mapping[str, Any], size, spp: int) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+def truth_cache_dir(text: str) -> Path | None:
+    """The folder of ``--truth-cache`` ('' for none: the truth is traced every time)."""
+    return Path(text) if text else None
+
+
 def cached_truth_halves(renderer, values: Mapping[str, Any], size, spp: int, cache_dir: Path | None):
     """truth_halves, read from ``cache_dir/truth-KEY.npz`` where an earlier run left it (or written
     there): the fit's trials and a second march then trace nothing."""
@@ -244,7 +249,7 @@ def run_compare(args) -> int:
     with headless_context(args.backend) as ctx:
         renderer = Renderer(ctx)
         table, images = compare(renderer, values, size, spp, args.march,
-                                Path(args.truth_cache) if args.truth_cache else None, block)
+                                truth_cache_dir(args.truth_cache), block)
         renderer.release()
     print(format_table(name, table))
     print(f"({size[0]}x{size[1]}, {block}x{block} blocks, {args.march} march, {spp} spp, {images['cut']:.2%} of the truth's paths cut short, "

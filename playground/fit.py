@@ -27,7 +27,8 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from . import presets, schema
-from .compare import BLOCK, Row, _resolved, cached_truth_halves, format_table, march_values, real_time_terms, rows
+from .compare import (BLOCK, Row, _resolved, cached_truth_halves, format_table, march_values, real_time_terms, rows,
+                      truth_cache_dir)
 
 #: The parameters fitted: Wrenninge's octaves. Schneider's powder is not: it darkens single
 #: scattering as well, which is right against the truth (and which a trial does not render again).
@@ -145,7 +146,7 @@ def run_fit(args) -> int:
     block = parse_count("--block", args.block, BLOCK_RANGE)
     trials = parse_count("--trials", args.trials, (1, 10000))
     names = args.preset or [presets.DEFAULT_PRESET]
-    cache = Path(args.truth_cache) if args.truth_cache else None
+    cache = truth_cache_dir(args.truth_cache)
     start = time.perf_counter()
     with headless_context(args.backend) as ctx:
         renderer = Renderer(ctx)

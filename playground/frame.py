@@ -115,7 +115,7 @@ class PresentPass(Pass):
     in the split and difference views, the truth beside the real-time image (glsl/render/truth_display.glsl)."""
 
     def extra_defines(self, values: Mapping[str, Any], frame: Frame | None = None) -> dict[str, int]:
-        upsample = not path_traced(values) and RENDER_SCALES[values["render_scale"]] > 1
+        upsample = _upsampled(values)
         # A float output (--out FILE.npy) receives linear radiance: no exposure, tone mapping or sRGB.
         linear = frame is not None and frame.output.color_attachments[0].dtype == "f4"
         mode = values["render_mode"]
@@ -164,10 +164,14 @@ def _upscaled(values: Mapping[str, Any]) -> bool:
     return _real_time(values) and upscaling(values)
 
 
+def _upsampled(values: Mapping[str, Any]) -> bool:
+    """The present pass upsamples a reduced clouds pass (the real-time one: the truth is at full size)."""
+    return _real_time(values) and RENDER_SCALES[values["render_scale"]] > 1
+
+
 def _separable_upsample(values: Mapping[str, Any]) -> bool:
     """A reduced clouds pass upsampled by Catmull-Rom (alone or guiding the edge-aware filter)."""
-    return (_real_time(values) and RENDER_SCALES[values["render_scale"]] > 1
-            and values["upsample_filter"] in ("catmull-rom", "edge-aware"))
+    return _upsampled(values) and values["upsample_filter"] in ("catmull-rom", "edge-aware")
 
 
 def default_passes() -> list[Pass]:
