@@ -374,17 +374,20 @@ PARAMS: tuple[Param, ...] = (
        0.0, 1.0, requires={"skip_empty": (True,)}),
     _p("light_detail_steps", "int", 1, "march",
        "Steps of the march toward the sun, nearest the sample first, that read the detail noise; the farther ones "
-       "erode by its mean (Schneider's cheap light samples).", 0, 32, requires={"skip_empty": (True,)}),
+       "erode by its mean (Schneider's cheap light samples). A define: a loop of a constant count is unrolled into "
+       "straight code, which a software rasteriser runs once a sample where a loop of a uniform count costs it "
+       "a pass more.", 0, 32, kind="define", requires={"skip_empty": (True,)}),
     _p("light_volume", "bool", False, "march",
        "Light in one fetch: the optical depth toward the sun past the light march's first light_detail_steps "
-       "steps is read from a few slices through the layer's height over the region around the camera, built "
+       "steps is read from a few slices through the layer's height over everything the camera sees, built "
        "once per change of the clouds or the sun (off: every lit sample marches all its light steps).",
        kind="define", requires={"skip_empty": (True,)}),
-    _p("light_volume_size", "int", 128, "march", "Texels per side of each slice of the light volume.", 16, 1024,
+    _p("light_volume_size", "int", 256, "march", "Texels per side of each slice of the light volume.", 16, 1024,
        requires={"light_volume": (True,)}),
-    _p("light_volume_extent", "float", 20000.0, "march",
-       "Half-width of the square region around the camera that the light volume covers (outside it the light "
-       "is marched).", 2000.0, 200000.0, unit="m", log=True, requires={"light_volume": (True,)}),
+    _p("light_volume_near", "float", 4000.0, "march",
+       "The light volume's near region: its texels are finest within about this distance of the camera and "
+       "widen in proportion to the distance beyond it, out to max_distance, where a sample's footprint widens "
+       "too.", 500.0, 50000.0, unit="m", log=True, requires={"light_volume": (True,)}),
     _p("empty_step_factor", "float", 2.0, "march",
        "Length of a step through empty space, in primary steps (1: no long steps).", 1.0, 8.0,
        requires={"skip_empty": (True,)}),
@@ -544,7 +547,15 @@ DERIVED_UNIFORMS: tuple[tuple[str, str, Callable[[Mapping[str, Any]], Any], str]
      "1 / the stratus gradient's rise and fall widths"),
     ("vec2", "u_cumulusGradientInverse", lambda v: _trapezoid_inverse(v["cumulus_gradient"]),
      "1 / the cumulus gradient's rise and fall widths"),
+    ("float", "u_lightVolumeWarp", lambda v: light_volume_warp(v),
+     "ln(1 + max_distance / light_volume_near), the light volume's warp (lighting/light_volume.glsl)"),
 )
+
+
+def light_volume_warp(values: Mapping[str, Any]) -> float:
+    """L of the light volume's warp x = a (e^(|s| L) - 1) from slice coordinate s in [-1, 1] to the offset
+    from its centre (a = light_volume_near): the slice reaches max_distance at s = 1."""
+    return math.log1p(float(values["max_distance"]) / float(values["light_volume_near"]))
 
 
 def defines(values: Mapping[str, Any]) -> dict[str, int]:
@@ -586,6 +597,10 @@ def glsl_declarations() -> str:
         for p in members:
             if p.type == "choice":
                 lines += [f"#define {choice_constant(p, c)} {i}" for i, c in enumerate(p.choices)]
+            if p.kind == "define" and p.type == "int":
+                # A count the shaders use as a number: its default where no define gives it (a probe
+                # of a function without the frame's defines); a switch left out reads as 0 in #if.
+                lines += [f"#ifndef {p.glsl_name}", f"#define {p.glsl_name} {p.default}  // {p.doc}", "#endif"]
             if p.kind == "uniform":
                 unit = f" [{p.unit}]" if p.unit else ""
                 lines.append(f"uniform {p.glsl_type} {p.glsl_name};  // {p.doc}{unit}")

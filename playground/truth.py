@@ -35,7 +35,7 @@ if TYPE_CHECKING:  # pragma: no cover
 NOT_TRACED = ("exposure", "tone_mapping", "upsample_filter", "view", "render_scale", "taa_frames", "render_mode",
               "truth_difference_scale", "target_frame_ms",
               "ms_model", "ms_slab_depth", "ms_escape_depth", "ms_octaves", "ms_a", "ms_b", "ms_c", "powder",
-              "space_skipping", "light_volume", "light_volume_size", "light_volume_extent",
+              "space_skipping", "light_volume", "light_volume_size", "light_volume_near",
               "light_steps", "light_march_length", "light_detail_steps", "light_beyond_march")
 #: Rec. 709 luminance weights: what compare's error measures and the difference view compare.
 LUMINANCE = np.array([0.2126, 0.7152, 0.0722], np.float32)

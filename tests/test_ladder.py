@@ -52,8 +52,11 @@ def probe_march(expression, model, includes=("render/march.glsl",), values=None,
     uniforms = {**schema.uniforms(values or model_values), "u_time": 0.0, "u_detailMinimum": dmin,
                 "u_detailMean": dmean}
     textures = {"u_baseNoise": noise.base, "u_detailNoise": noise.detail, "u_weatherMap": noise.weather}
+    # The one count the light march takes as a define (the switches stay off: the plain model).
+    defines = {"LIGHT_DETAIL_STEPS": int((values or model_values)["light_detail_steps"])}
     try:
-        return evaluate(expression, includes=list(includes), uniforms=uniforms, textures=textures, **inputs)
+        return evaluate(expression, includes=list(includes), uniforms=uniforms, textures=textures, defines=defines,
+                        **inputs)
     finally:
         context().detect_framebuffer(0).use()  # as conftest's probe fixture does, for the same reason
 

@@ -3,7 +3,7 @@
 //
 //   tau_sun(x) = sum_j sigma_t rho(x + (j + 1/2) ds l_sun) ds,   ds = length / steps
 //
-// With the ladder's optimisations (earlyOuts) the first u_lightDetailSteps samples,
+// With the ladder's optimisations (earlyOuts) the first LIGHT_DETAIL_STEPS samples,
 // nearest the lit point, erode by the detail noise and the farther ones by its mean:
 // Schneider's cheap light samples, one texture fetch fewer where the light has
 // already crossed some cloud. Two loops, so that no sample pays for both kinds.
@@ -21,7 +21,7 @@
 float marchOpticalDepth(vec3 p, vec3 sunDir, bool earlyOuts, int steps, NoiseLod lod) {
     float ds = u_lightMarchLength / float(steps);
     float sigmaT = u_sigmaS + u_sigmaA;
-    int detailed = earlyOuts ? min(u_lightDetailSteps, steps) : steps;
+    int detailed = earlyOuts ? min(LIGHT_DETAIL_STEPS, steps) : steps;
     float tau = 0.0;
     for (int j = 0; j < detailed; ++j) {
         vec3 q = p + sunDir * ((float(j) + 0.5) * ds);

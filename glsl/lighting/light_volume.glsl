@@ -1,10 +1,24 @@
 // Light in one fetch (LIGHT_VOLUME): the optical depth toward the sun from a point of the layer,
-// as the light march's first u_lightDetailSteps steps (exact, with the detail noise: the edges'
+// as the light march's first LIGHT_DETAIL_STEPS steps (exact, with the detail noise: the edges'
 // detail) plus the rest of the march read from the light volume (lighting/light_volume.frag):
-// LIGHT_VOLUME_SLICES slices at heights spread evenly through the layer, each a square grid over
-// u_lightVolumeOrigin +- light_volume_extent, packed side by side in one texture, filtered
-// bilinearly within a slice and linearly between the two slices around the point (two fetches).
-// Outside the region the march is marched.
+// LIGHT_VOLUME_SLICES slices at heights spread evenly through the layer, each a square grid of texels
+// around u_lightVolumeOrigin out to max_distance (every sample the march takes), packed side by side in
+// one texture, filtered bilinearly within a slice and linearly between the two slices around the point
+// (two fetches). The grid is warped along each axis, finest near the camera:
+//
+//   offset x(s) = sign(s) a (e^(|s| L) - 1),   s in [-1, 1] across the slice,
+//   a = light_volume_near,  L = ln(1 + max_distance / a)   (u_lightVolumeWarp)
+//   texel spacing ~ (a + |x|) L 2 / size    (the default 256 texels, a = 4 km and 80 km: 95 m at
+//                                            the camera, 570 m at 20 km, 1.5 km at 60 km)
+//
+// so that the spacing grows with the distance, as the footprint of a sample does. Beyond max_distance
+// (a point the march does not reach) the slices' edge stands for it.
+//
+// A software rasteriser (llvmpipe) runs every branch of a shader whatever its condition, and a loop's
+// body at least once even where no pixel of the group iterates: the near steps are a loop of a
+// constant count (LIGHT_DETAIL_STEPS, a define), which the compiler unrolls into straight code, and
+// there is no march outside the volume to pay for. (A region of 20 km marched outside it, the march
+// through one loop for both, cost 16 % more at 640x360.)
 //
 // Reference: S. Hillaire, "Physically Based Sky, Atmosphere and Cloud Rendering in Frostbite",
 // SIGGRAPH 2016 course (optical depth toward the sun kept in maps); Schneider 2015 (the near light
@@ -16,9 +30,18 @@
 
 uniform sampler2D u_lightVolume;  // r: the far part's optical depth
 
+// The offset from the volume's centre of slice coordinates s in [-1, 1]^2, and its inverse.
+vec2 lightVolumeOffset(vec2 s) {
+    return sign(s) * u_lightVolumeNear * (exp(abs(s) * u_lightVolumeWarp) - 1.0);
+}
+
+vec2 lightVolumeCoordinates(vec2 offset) {
+    return sign(offset) * log(1.0 + abs(offset) / u_lightVolumeNear) / u_lightVolumeWarp;
+}
+
 // The point of the volume's slice grid at texel coordinate uv in [0, 1]^2 and height fraction h.
 vec3 lightVolumePoint(vec2 uv, float h) {
-    vec2 xz = u_lightVolumeOrigin + (2.0 * uv - 1.0) * u_lightVolumeExtent;
+    vec2 xz = u_lightVolumeOrigin + lightVolumeOffset(2.0 * uv - 1.0);
     float r = u_planetRadius + u_cloudBottom + h * (u_cloudTop - u_cloudBottom);
     float y = sqrt(max(r * r - dot(xz, xz), 0.0)) - u_planetRadius;
     return vec3(xz.x, y, xz.y);
@@ -33,10 +56,9 @@ float farOpticalDepth(vec3 p, vec3 sunDir, int first, NoiseLod lod) {
     return tau * (u_sigmaS + u_sigmaA) * ds;
 }
 
-// The far part at p from the volume (two fetches), or -1 outside its region.
+// The far part at p from the volume (two fetches).
 float lightVolumeDepth(vec3 p) {
-    vec2 uv = (p.xz - u_lightVolumeOrigin) / (2.0 * u_lightVolumeExtent) + 0.5;
-    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0)))) return -1.0;
+    vec2 uv = 0.5 * lightVolumeCoordinates(p.xz - u_lightVolumeOrigin) + 0.5;
     float size = float(textureSize(u_lightVolume, 0).y);
     uv = clamp(uv, 0.5 / size, 1.0 - 0.5 / size);  // never filter across into the next slice
     float s = saturate(layerFraction(p)) * float(LIGHT_VOLUME_SLICES - 1);
@@ -46,23 +68,12 @@ float lightVolumeDepth(vec3 p) {
     return mix(below, above, s - k);
 }
 
-// The optical depth toward the sun from p: the first u_lightDetailSteps steps marched with the
-// detail, the rest from the volume (the whole march at `steps` outside it). One march serves both:
-// llvmpipe runs an `if` body for its whole group of pixels whenever one pixel of the group takes it
-// (and even when none does), so an early return into the whole march outside the volume cost every
-// lit sample the whole march, and the volume saved nothing (the frame was 5 % slower with it). A loop
-// runs as long as its longest pixel needs: a group inside the volume marches its detailed steps alone.
-float lightOpticalDepth(vec3 p, vec3 sunDir, int steps, NoiseLod lod) {
-    float far = lightVolumeDepth(p);
-    bool inside = far >= 0.0;
-    int n = inside ? u_lightSteps : steps;
-    int detailed = min(u_lightDetailSteps, n);
-    int marched = inside ? detailed : n;
-    float ds = u_lightMarchLength / float(n);
+// The optical depth toward the sun from p: the first LIGHT_DETAIL_STEPS steps (at most u_lightSteps)
+// marched with the detail, the rest from the volume.
+float lightOpticalDepth(vec3 p, vec3 sunDir, NoiseLod lod) {
+    float ds = u_lightMarchLength / float(u_lightSteps);
     float tau = 0.0;
-    for (int j = 0; j < detailed; ++j)
-        tau += cloudDensity(p + sunDir * ((float(j) + 0.5) * ds), lod);
-    for (int j = detailed; j < marched; ++j)
-        tau += cheapCloudDensity(p + sunDir * ((float(j) + 0.5) * ds), lod);
-    return tau * (u_sigmaS + u_sigmaA) * ds + max(far, 0.0);
+    for (int j = 0; j < LIGHT_DETAIL_STEPS; ++j)
+        tau += j < u_lightSteps ? cloudDensity(p + sunDir * ((float(j) + 0.5) * ds), lod) : 0.0;
+    return tau * (u_sigmaS + u_sigmaA) * ds + lightVolumeDepth(p);
 }

@@ -227,7 +227,7 @@ void main() {
             float tauSun = 0.0;
   #else
     #if LIGHT_VOLUME
-            float tauSun = rho > 0.0 ? lightOpticalDepth(p, sunDir, lightStepsAt(lod), lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
+            float tauSun = rho > 0.0 ? lightOpticalDepth(p, sunDir, lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
     #else
             float tauSun = rho > 0.0 ? marchOpticalDepth(p, sunDir, true, lightStepsAt(lod), lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
     #endif
