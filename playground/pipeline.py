@@ -41,6 +41,7 @@ a small size must not predict a frame slower than the limit.
 
 from __future__ import annotations
 
+import functools
 import logging
 import math
 import time as clock
@@ -115,9 +116,13 @@ def shadow_origin(values: Mapping[str, Any]) -> tuple[float, float]:
     return (math.floor(x / texel) * texel, math.floor(z / texel) * texel)
 
 
+@functools.lru_cache(maxsize=None)
 def pixel_offsets(taa_frames: int) -> np.ndarray:
-    """The (N, 2) sub-pixel offsets, in render pixels, that frames 0..N-1 of the window shift by."""
-    return bluenoise.n_rooks(taa_frames)
+    """The (N, 2) sub-pixel offsets, in render pixels, that frames 0..N-1 of the window shift by (found
+    once for each N: read-only)."""
+    offsets = bluenoise.n_rooks(taa_frames)
+    offsets.flags.writeable = False
+    return offsets
 
 
 @dataclass
@@ -185,9 +190,14 @@ class Renderer:
     #: frame's may have been released by this one (a target made anew at another render scale)
     _rendering: Frame | None = None
     _trial: _Target | None = None
+    #: (the frame's resolved values, their defines)
+    _defines: tuple[Mapping[str, Any] | None, dict[str, int]] = (None, {})
+    #: each pass's fragment shader's path and where its messages name it, found once
+    _paths: dict[str, tuple[Path, str]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self.glsl_root = Path(self.glsl_root)
+        self._vertex = self.glsl_root / VERTEX
         self.programs = ProgramCache(self.ctx, tuple(Path(r) for r in self.roots) + (self.glsl_root,),
                                      virtual={"params.glsl": params_glsl()}, validate=self.validate)
         self._states = ProgramStates(self.ctx)
@@ -271,11 +281,23 @@ class Renderer:
         p = self.pass_named(name)
         return self._program_of(p, values, p.extra_defines(values) if extra is None else extra)
 
+    def _defines_of(self, values: Mapping[str, Any]) -> dict[str, int]:
+        """schema.defines(values): for the frame being rendered, its defines found once (its resolved values
+        are its own, made for it), not once a pass."""
+        return self._defines[1] if values is self._defines[0] else schema.defines(values)
+
+    def _path(self, p: Pass) -> tuple[Path, str]:
+        """The pass's fragment shader's path, and where a message names it."""
+        found = self._paths.get(p.fragment)
+        if found is None:
+            found = self._paths[p.fragment] = (self.glsl_root / p.fragment, p.where(self.glsl_root))
+        return found
+
     def _program_of(self, p: Pass, values: Mapping[str, Any], extra: Mapping[str, int]) -> moderngl.Program:
-        defines = schema.defines(values)
+        defines = self._defines_of(values)
         if p.schema_defines is not None:
             defines = {name: defines[name] for name in p.schema_defines}
-        return self.programs.get(self.glsl_root / VERTEX, self.glsl_root / p.fragment, {**defines, **extra})
+        return self.programs.get(self._vertex, self._path(p)[0], {**defines, **extra})
 
     def validate(self, key: tuple, program: moderngl.Program) -> None:
         """Check a rebuilt program before it replaces the last good one (the ProgramCache calls it).
@@ -318,7 +340,7 @@ class Renderer:
                               f"(the limit is {self.frame_limit_s:g} s); kept the last good program")
 
     def _report_ignored(self, values: Mapping[str, Any], programs: list[moderngl.Program]) -> None:
-        key = tuple(sorted(schema.defines(values).items()))
+        key = tuple(sorted(self._defines_of(values).items()))
         if key in self._reported:
             return
         self._reported.add(key)
@@ -395,6 +417,7 @@ class Renderer:
         if not math.isfinite(time):
             raise PlaygroundError(f"time {time}: expected a finite number of seconds")
         values = sky_clock.resolve(values, time)  # the layer from the air, the sun from the clock
+        self._defines = (values, schema.defines(values))
         self._scene.prepare(values)
         noise = self._scene.noise
         scale = RENDER_SCALES[values["render_scale"]]
@@ -456,7 +479,7 @@ class Renderer:
                                    if isinstance(program[name], moderngl.Uniform) and program[name].gl_type in _SAMPLERS)
         missing = [name for name in state.samplers if name not in uniforms]
         if missing:
-            raise ShaderError(f"{p.where(self.glsl_root)}: the shader reads {', '.join(missing)}, which pass "
+            raise ShaderError(f"{self._path(p)[1]}: the shader reads {', '.join(missing)}, which pass "
                               f"{p.name!r} does not bind (add it to the pass's inputs)")
 
     def _run(self, p: Pass, frame: Frame) -> moderngl.Program:
@@ -497,7 +520,7 @@ class Renderer:
         fbo.viewport = (0, 0, *fbo.size)
         with self._timed(p.name):
             draw(self._states, program, {**uniforms, "u_targetSize": tuple(map(float, fbo.size))},
-                 p.where(self.glsl_root))
+                 self._path(p)[1])
 
     def bindings(self) -> tuple[dict[str, Any], dict[str, Any], dict[str, int]]:
         """The last frame's uniforms, its sampler uniforms' textures (every pass's inputs) and

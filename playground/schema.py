@@ -22,6 +22,7 @@ Kinds:
 from __future__ import annotations
 
 import difflib
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Any, Callable, Iterable, Mapping
@@ -53,7 +54,7 @@ class Param:
     #: sliders use a logarithmic scale
     log: bool = False
 
-    @property
+    @functools.cached_property  # read for every uniform at every frame
     def glsl_name(self) -> str:
         if self.kind == "define":
             return self.name.upper()
