@@ -19,17 +19,17 @@ section 4), in the talk's order, each rung adding one optimisation to the last:
     steps that grow with distance (``step_growth``);
 ``half-resolution``, ``quarter-resolution``
     the clouds pass at half or a quarter of each side (``render_scale``);
-``temporal-upscaling``
-    past the talk's ladder: one pixel of every 4x4 block marched per frame, the others
-    reprojected from the history (``temporal_upscale``, playground/upscale.py);
 ``space-skipping``
-    back at full resolution, without the upscaling: the march crosses the cells of a coarse map of
+    past the talk's ladder, back at full resolution: the march crosses the cells of a coarse map of
     upper bounds of the density in one step where they hold no cloud (``space_skipping``,
     playground/majorant.py);
 ``light-volume``
     the optical depth toward the sun past the light march's first steps read from a few slices
     through the layer, built once per change of the clouds or the sun (``light_volume``,
-    playground/light_volume.py).
+    playground/light_volume.py): the optimised full-resolution rung;
+``temporal-upscaling``
+    at a quarter of each side again, with everything above: one pixel of every 4x4 block marched
+    per frame, the others reprojected from the history (``temporal_upscale``, playground/upscale.py).
 
 A rung turns on its parameters at the values of the preset (and ``--set``); the
 reference turns them all off. Every rung shares the preset's view, with
@@ -124,11 +124,12 @@ RUNGS: tuple[Rung, ...] = (
     Rung("level-of-detail", "noise levels, detail and light steps by the pixel's footprint", ("lod",)),
     Rung("half-resolution", "clouds pass at half of each side", sets={"render_scale": "half"}),
     Rung("quarter-resolution", "clouds pass at a quarter of each side", sets={"render_scale": "quarter"}),
-    Rung("temporal-upscaling", "one pixel of every 4x4 block per frame, the rest reprojected", sets={"temporal_upscale": True}),
     Rung("space-skipping", "full resolution again; empty cells of a bound map crossed in one step",
-         sets={"render_scale": "full", "temporal_upscale": False, "space_skipping": True}),
+         sets={"render_scale": "full", "space_skipping": True}),
     Rung("light-volume", "the sun's optical depth past the first light steps from slices through the layer",
          sets={"light_volume": True}),
+    Rung("temporal-upscaling", "a quarter of each side again; one pixel of every 4x4 block per frame, the rest "
+         "reprojected", sets={"render_scale": "quarter", "temporal_upscale": True}),
 )
 RUNG_NAMES = tuple(r.name for r in RUNGS)
 

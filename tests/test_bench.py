@@ -28,7 +28,7 @@ RUNG_INDEX = {name: i for i, name in enumerate(bench.RUNG_NAMES)}
 def test_the_rungs_are_the_talks_in_its_order():
     assert bench.RUNG_NAMES == ("reference", "early-exit", "skip-low-density", "temporal-aa",
                                 "variable-step", "level-of-detail", "half-resolution", "quarter-resolution",
-                                "temporal-upscaling", "space-skipping", "light-volume")
+                                "space-skipping", "light-volume", "temporal-upscaling")
 
 
 def test_each_rung_turns_on_one_more_optimisation():
@@ -47,10 +47,13 @@ def test_each_rung_turns_on_one_more_optimisation():
                  "lod"):
         assert last[name] == values[name]
     assert last["render_scale"] == "quarter"
-    # The rungs past the talk's at full resolution again, without the upscaling.
+    # The rungs past the talk's at full resolution again, without the upscaling; the last has everything.
     optimised = rungs[RUNG_INDEX["light-volume"]][1]
     assert optimised["render_scale"] == "full" and not optimised["temporal_upscale"]
     assert optimised["space_skipping"] and optimised["light_volume"]
+    upscaled = rungs[-1][1]
+    assert upscaled["render_scale"] == "quarter" and upscaled["temporal_upscale"]
+    assert upscaled["space_skipping"] and upscaled["light_volume"] and upscaled["lod"]
 
 
 def test_psnr_and_rmse():
@@ -82,7 +85,7 @@ def test_run_ladder_measures_every_rung_against_the_reference():
     # With the level of detail (rung 6): 56.9, 56.7, 35.0, 35.0, 33.0, 29.8 and 28.4 dB.
     # With the default domes and billows: 56.7, 53.2, 37.9, 37.9, 37.3, 31.1 and 29.2 dB (the billowed
     # detail leaves more cloud under skip_density, which skip-low-density leaves out).
-    # Temporal upscaling, converged (16 N frames), is the quarter rung's image.
+    # Temporal upscaling, converged (16 N frames), is the quarter rung's image with the light volume.
     bounds = {"early-exit": 55.0, "skip-low-density": 50.0, "temporal-aa": 30.0, "variable-step": 30.0,
               "level-of-detail": 30.0, "half-resolution": 25.5, "quarter-resolution": 25.0,
               "temporal-upscaling": 25.0, "space-skipping": 30.0, "light-volume": 30.0}
