@@ -175,69 +175,68 @@ void main() {
     vec4 state = vec4(0.0, 0.0, 0.0, 1.0);  // (in-scattered radiance, transmittance)
     float depthSum = 0.0;                    // sum of sample distance * opacity added
     float t = segment.x;
+    // Empty space and cloud are marched by two loops, one after the other, inside a loop
+    // over the ray's spans of cloud, and every loop tests its exit in its header. A
+    // software rasteriser (llvmpipe) runs a branch for its whole group of pixels whenever
+    // one pixel of the group takes it: one loop for both kinds of step would light every
+    // empty step of a group in which any pixel had found cloud.
 #if SKIP_EMPTY
-    // One loop iteration per lit sample: an inner loop takes cheap samples (long steps through empty
-    // space, primary steps in cloud) until one is dense enough to light, and the detail noise, the
-    // light and the lighting follow once. A software rasteriser (llvmpipe) runs every branch for its
-    // whole group of pixels whatever its condition, and a loop's body at least once: the lighting in a
-    // loop of primary steps of its own ran at every primary step, empty or not, and once more where
-    // a group left the layer, 5 % more at 640x360. Every inner loop tests its exit in its header: a
-    // loop that broke at the end of its body (a do-while) kept running a pixel one step past its exit.
     segment.y = boundedSegment(ro, rd, segment).y;  // its end (the start stays: the same steps up to there)
     LodScale lodAt = lodScale();  // the levels' per-ray constants
     float steps = 0.0;   // steps taken, in step_size lengths: a longer step counts as those it spans
     float budget = float(u_maxSteps);
     bool done = false;   // the ray exited early
+    for (int span = 0; span < u_maxSteps && steps < budget && t < segment.y && !done; ++span) {
   #if SPACE_SKIPPING
-    // Cells whose bound is at most u_skipDensity along the ray are crossed in one step where the ray
-    // starts (render/space_skipping.glsl). Not at every long step, nor where the ray leaves cloud:
-    // llvmpipe would run the walk at every cheap sample, and it cost more than the steps it saved.
-    vec2 walk = walkEmptyCells(ro, rd, t, segment.y);
-    steps += (walk.x - t) / u_stepSize;
-    t = walk.x;
+        // Cells whose bound is at most u_skipDensity along the ray are crossed in one step, once a
+        // span: where the ray starts and where it leaves cloud (render/space_skipping.glsl). Not at
+        // every long step: llvmpipe runs the walk's `if` for its whole group of pixels at every step
+        // whenever one pixel of the group needs it, and the walk cost more than the steps it saved.
+        vec2 walk = walkEmptyCells(ro, rd, t, segment.y);
+        steps += (walk.x - t) / u_stepSize;
+        t = walk.x;
   #endif
-    // Consecutive empty primary samples; at EMPTY_RUN_TO_LONG_STEPS the steps are long.
-    int emptyRun = EMPTY_RUN_TO_LONG_STEPS;
-    float bound = 0.0;  // the last sample's density bound, which caps the next primary step
-    while (steps < budget && t < segment.y && !done) {
-        bool lit = false;  // this sample is lit: a primary step's, and denser than u_skipDensity
-        float dt, ts;
-        vec3 p;
-        NoiseLod lod;
-        vec2 cheap;
-        // At least once: the outer loop's test holds here.
-        while (!lit && steps < budget && t < segment.y) {
-            bool longStep = emptyRun >= EMPTY_RUN_TO_LONG_STEPS;
-            dt = min(longStep ? stepLength(t) * u_emptyStepFactor : primaryStep(t, bound, stepsCapped(t, lodAt)),
-                     segment.y - t);
-            steps += dt / u_stepSize;
-            ts = t + along * dt;
-            p = ro + rd * ts;
-            // A long step's sample is judged at the primary steps' level of detail, which the steps
-            // after it read.
-            lod = noiseLod(ts, lodAt);
-            cheap = cheapDensity(p, lod);
-            bool dense = cheap.y > u_skipDensity;  // at most this dense: no detail, no lighting
-            bound = cheap.y;
-            // A long step that finds cloud steps back: the primary steps start one step before its sample.
-            t = longStep && dense ? max(t, ts - (1.0 + along) * stepLength(ts)) : t + dt;
-            emptyRun = dense ? 0 : (longStep ? emptyRun : emptyRun + 1);
-            lit = dense && !longStep;
+        // Long steps through empty space, on the cheap density, until a sample finds
+        // cloud; then the step back: the primary steps start one step before that sample.
+        bool found = false;
+        float bound = 0.0;  // the last sample's density bound, which caps the next primary step
+        while (steps < budget && t < segment.y && !found) {
+            float dtLong = min(stepLength(t) * u_emptyStepFactor, segment.y - t);
+            steps += dtLong / u_stepSize;
+            float ts = t + along * dtLong;
+            // Judged at the primary steps' level of detail, which the steps after finding cloud read.
+            bound = cheapDensity(ro + rd * ts, noiseLod(ts, lodAt)).y;
+            found = bound > u_skipDensity;
+            t = found ? max(t, ts - (1.0 + along) * stepLength(ts)) : t + dtLong;
         }
-        float rho = lit ? fullDensity(p, cheap, lod) : 0.0;
+        // Primary steps with the detail noise and the lighting, until a run of empty samples.
+        int emptyRun = 0;
+        while (steps < budget && t < segment.y && emptyRun < EMPTY_RUN_TO_LONG_STEPS && !done) {
+            float dt = min(primaryStep(t, bound, stepsCapped(t, lodAt)), segment.y - t);
+            steps += dt / u_stepSize;
+            float ts = t + along * dt;
+            vec3 p = ro + rd * ts;
+            t += dt;
+            NoiseLod lod = noiseLod(ts, lodAt);
+            vec2 cheap = cheapDensity(p, lod);
+            bool empty = cheap.y <= u_skipDensity;  // at most this dense: no detail, no lighting
+            bound = cheap.y;
+            emptyRun = empty ? emptyRun + 1 : 0;
+            float rho = empty ? 0.0 : fullDensity(p, cheap, lod);
   #if VIEW == VIEW_PROFILE || VIEW == VIEW_DENSITY
-        float tauSun = 0.0;
+            float tauSun = 0.0;
   #else
     #if LIGHT_VOLUME
-        float tauSun = rho > 0.0 ? lightOpticalDepth(p, sunDir, lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
+            float tauSun = rho > 0.0 ? lightOpticalDepth(p, sunDir, lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
     #else
-        float tauSun = rho > 0.0 ? marchOpticalDepth(p, sunDir, true, lightStepsAt(lod), lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
+            float tauSun = rho > 0.0 ? marchOpticalDepth(p, sunDir, true, lightStepsAt(lod), lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
     #endif
   #endif
-        float before = state.a;
-        state = marchStep(state, p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc, dt);
-        depthSum += ts * (before - state.a);
-        done = state.a < u_earlyExitTransmittance;
+            float before = state.a;
+            state = marchStep(state, p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc, dt);
+            depthSum += ts * (before - state.a);
+            done = state.a < u_earlyExitTransmittance;
+        }
     }
 #else
     // The reference: every noise, the light march and the lighting at every step.
