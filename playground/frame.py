@@ -19,7 +19,7 @@ from .majorant import SKIP_MAJORANT, TRUTH_MAJORANT
 from .passes import CLOUD_MODEL_INPUTS, Pass, Size
 from .weather import SimulationPass
 from .truth import LUMINANCE, path_traced, traces, truth_passes
-from .upscale import UPSCALE_BLOCK, UpscalePass, upscaling
+from .upscale import UpscalePass, upscale_defines, upscaling
 
 if TYPE_CHECKING:  # pragma: no cover
     from .pipeline import Renderer
@@ -74,7 +74,7 @@ class CloudsPass(Pass):
     """The ray march, into this frame's slot of the temporal window (colour and depth)."""
 
     def extra_defines(self, values: Mapping[str, Any], frame: Frame | None = None) -> dict[str, int]:
-        return {"TEMPORAL_UPSCALE": int(upscaling(values)), "UPSCALE_BLOCK": UPSCALE_BLOCK, **SKIP_MAJORANT.defines(),
+        return {"TEMPORAL_UPSCALE": int(upscaling(values)), **upscale_defines(), **SKIP_MAJORANT.defines(),
                 **light_volume_defines()}
 
     def output(self, renderer: "Renderer", frame: Frame) -> moderngl.Framebuffer:

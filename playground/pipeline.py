@@ -59,7 +59,7 @@ from .light_volume import light_volume_origin
 from .scene_textures import SceneTextures
 from .frame import RENDER_SCALES, Frame, Slot as _Slot, default_passes
 from .wind import wind_offset
-from .upscale import block_pixel, clouds_size, frames_to_converge, jitter_index, upscaling
+from .upscale import block_pixel, clouds_size, frames_to_converge, jitter_index, upscale_layout, upscaling
 from .passes import SAMPLERS as _SAMPLERS, Pass, ProgramStates, check_program, draw
 from .shaders import ProgramCache, ShaderError
 
@@ -93,6 +93,7 @@ uniform int u_detailFrequency; // Worley cells per tile of its first octave (det
 uniform vec2 u_shadowOrigin;   // the camera's ground point (x, z) snapped to the shadow map's texels [m]
 uniform vec2 u_lightVolumeOrigin; // the light volume's centre (x, z), snapped to its texels [m]
 uniform vec2 u_upscalePixel;   // temporal upscaling: the pixel of each block this frame marches [render px]
+uniform ivec2 u_upscaleLayout; // temporal upscaling: the clouds target's (column group stride, blocks across)
 """
 
 
@@ -428,7 +429,7 @@ class Renderer:
         rsize = render_size(values, size)
         builtins = {"u_time": float(time), "u_windOffset": wind_offset(values, time), "u_frame": int(frame), "u_resolution": (float(width), float(height)),
                     "u_renderScale": float(scale), "u_taaFrames": n, "u_taaIndex": jitter, "u_pixelJitter": offset,
-                    "u_upscalePixel": block_pixel(frame),
+                    "u_upscalePixel": block_pixel(frame), "u_upscaleLayout": upscale_layout(rsize),
                     "u_detailMinimum": noise.detail_minimum, "u_detailMean": noise.detail_mean,
                     "u_detailMaximum": noise.detail_maximum, "u_detailFrequency": int(values["detail_frequency"]),
                     "u_shadowOrigin": shadow_origin(values), "u_lightVolumeOrigin": light_volume_origin(values)}

@@ -36,6 +36,11 @@ UPSCALE_ORDER = (0, 10, 8, 2, 5, 15, 13, 7, 1, 11, 9, 3, 4, 14, 12, 6)
 CYCLE = UPSCALE_BLOCK * UPSCALE_BLOCK
 
 
+def upscale_defines() -> dict[str, int]:
+    """The defines of every shader that writes or reads the clouds target when upscaling."""
+    return {"UPSCALE_BLOCK": UPSCALE_BLOCK, "UPSCALE_COLUMN_GROUPS": UPSCALE_COLUMN_GROUPS}
+
+
 def upscaling(values: Mapping[str, Any]) -> bool:
     return bool(values.get("temporal_upscale", False))
 
@@ -58,11 +63,37 @@ def frames_to_converge(values: Mapping[str, Any]) -> int:
     return int(values["taa_frames"]) * (CYCLE if upscaling(values) else 1)
 
 
+#: Groups of block columns of the upscaling's clouds target, each starting on a tile of its own (below).
+UPSCALE_COLUMN_GROUPS = 2
+#: The side of the tiles a software rasteriser (Mesa's llvmpipe) bins a pass into and hands its threads:
+#: a pass within one tile runs on one thread.
+RASTER_TILE = 64
+
+
+def upscale_blocks(render_size: tuple[int, int]) -> tuple[int, int]:
+    """Blocks across and down the render pixels: one marched pixel each per frame."""
+    return tuple(-(-side // UPSCALE_BLOCK) for side in render_size)
+
+
+def upscale_layout(render_size: tuple[int, int]) -> tuple[int, int]:
+    """(stride, blocks across) of the clouds target when upscaling. Block column b lies in group
+    g = b mod UPSCALE_COLUMN_GROUPS, at x = g stride + b div UPSCALE_COLUMN_GROUPS, and each group starts on
+    a tile of its own: the sixteenth of the pixels at 640x360 (40x23 blocks) fitted one 64x64 tile, which
+    llvmpipe ran on one of its threads. The texels between groups stand for no block (the pass discards
+    them; render/upscale_layout.glsl)."""
+    across = upscale_blocks(render_size)[0]
+    per_group = -(-across // UPSCALE_COLUMN_GROUPS)
+    return (RASTER_TILE * -(-per_group // RASTER_TILE), across)
+
+
 def clouds_size(values: Mapping[str, Any], render_size: tuple[int, int]) -> tuple[int, int]:
-    """The clouds pass's target: the render size, or one texel per block when upscaling."""
+    """The clouds pass's target: the render size, or when upscaling one texel per block, its columns in
+    groups (upscale_layout)."""
     if not upscaling(values):
         return tuple(render_size)
-    return tuple(-(-side // UPSCALE_BLOCK) for side in render_size)
+    stride, across = upscale_layout(render_size)
+    per_group = -(-across // UPSCALE_COLUMN_GROUPS)
+    return ((UPSCALE_COLUMN_GROUPS - 1) * stride + per_group, upscale_blocks(render_size)[1])
 
 
 @dataclass
@@ -93,7 +124,7 @@ class UpscalePass(Pass):
     _resets: int | None = field(default=None, init=False, repr=False)  # the renderer's count of history resets
 
     def extra_defines(self, values: Mapping[str, Any], frame=None) -> dict[str, int]:
-        return {"UPSCALE_BLOCK": UPSCALE_BLOCK, "REPROJECT": int(self.reproject)}
+        return {**upscale_defines(), "REPROJECT": int(self.reproject)}
 
     def output(self, renderer: "Renderer", frame) -> moderngl.Framebuffer:
         size = tuple(frame.render_size)

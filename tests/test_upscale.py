@@ -14,7 +14,9 @@ from playground import schema
 from playground.bench import rmse
 from playground.pipeline import Renderer
 from playground.probe import context
-from playground.upscale import CYCLE, UPSCALE_BLOCK, block_pixel, jitter_index
+from playground.probe import evaluate
+from playground.upscale import (CYCLE, RASTER_TILE, UPSCALE_BLOCK, UPSCALE_COLUMN_GROUPS, block_pixel, clouds_size,
+                                jitter_index, upscale_layout)
 
 from render_helpers import fast_values
 
@@ -29,6 +31,32 @@ def full_render(values: dict) -> np.ndarray:
         return r.read()
     finally:
         r.release()
+
+
+@pytest.mark.parametrize("render", [(160, 90), (320, 180), (480, 270), (13, 7)])
+def test_the_clouds_target_holds_every_block_once_its_column_groups_on_tiles_of_their_own(render):
+    stride, across = upscale_layout(render)
+    width, height = clouds_size({"temporal_upscale": True}, render)
+    assert across == -(-render[0] // UPSCALE_BLOCK) and height == -(-render[1] // UPSCALE_BLOCK)
+    assert stride % RASTER_TILE == 0 and UPSCALE_COLUMN_GROUPS > 1
+    # Every texel of the target, through the shader's blockOfTexel, and back through texelOfBlock.
+    x, y = np.meshgrid(np.arange(width, dtype=np.float64), np.arange(height, dtype=np.float64))
+    args = dict(includes=["render/upscale_layout.glsl"], uniforms={"u_upscaleLayout": (stride, across)},
+                defines={"UPSCALE_COLUMN_GROUPS": UPSCALE_COLUMN_GROUPS})
+    block = evaluate("vec2(blockOfTexel(ivec2(x, y)))", x=x.ravel(), y=y.ravel(), **args).reshape(height, width, 2)
+    real = block[..., 0] < across
+    blocks = block[real].astype(int)
+    # Each block of the grid is held by exactly one texel...
+    assert len({tuple(b) for b in blocks}) == across * height == len(blocks)
+    back = evaluate("vec2(texelOfBlock(ivec2(bx, by)))", bx=blocks[:, 0].astype(float), by=blocks[:, 1].astype(float),
+                    **args)
+    np.testing.assert_array_equal(back, np.stack([x[real], y[real]], 1))
+    # ...and a group's blocks lie on tiles no other group's do (a 2-thread rasteriser runs them apart).
+    group = blocks[:, 0] % UPSCALE_COLUMN_GROUPS
+    tiles = [set(x[real][group == g].astype(int) // RASTER_TILE) for g in range(UPSCALE_COLUMN_GROUPS)]
+    assert all(tiles[g].isdisjoint(tiles[h]) for g in range(len(tiles)) for h in range(g))
+    # (The blocks side by side, the target before the groups: 40 blocks across at 640x360 in one tile.
+    # Planted, a group's offset left out of blockOfTexel: 20 of the 40 block columns held twice.)
 
 
 def test_the_order_covers_the_block_in_16_frames_and_the_window_advances_per_visit():

@@ -152,6 +152,9 @@ vec4 marchStep(vec4 state, vec3 p, float rho, float tauSun, float cosTheta, vec3
 }
 
 void main() {
+#if TEMPORAL_UPSCALE
+    if (blockOfTexel(ivec2(gl_FragCoord.xy)).x >= u_upscaleLayout.y) discard;  // between the column groups
+#endif
     vec3 noise = jitterNoise();
     vec2 uv = frameUv(renderPixel() + pixelOffset(noise.xy));
     o_depth = vec4(u_maxDistance, 0.0, 0.0, 0.0);

@@ -14,6 +14,7 @@
 // generation", 1993; the talk's unified temporal anti-aliasing (docs/technique.md, section 3.2).
 
 #include "params.glsl"
+#include "upscale_layout.glsl"
 
 uniform sampler2D u_blueNoiseTexture;  // rgb = b1, b2, b3 in (0, 1), tiling, one texel per pixel
 
@@ -25,7 +26,7 @@ uniform sampler2D u_blueNoiseTexture;  // rgb = b1, b2, b3 in (0, 1), tiling, on
 // (playground/upscale.py) this frame's pixel u_upscalePixel of the block the fragment stands for.
 vec2 renderPixel() {
 #if TEMPORAL_UPSCALE
-    return floor(gl_FragCoord.xy) * float(UPSCALE_BLOCK) + u_upscalePixel + 0.5;
+    return vec2(blockOfTexel(ivec2(gl_FragCoord.xy))) * float(UPSCALE_BLOCK) + u_upscalePixel + 0.5;
 #else
     return gl_FragCoord.xy;
 #endif

@@ -21,6 +21,7 @@
 
 #include "params.glsl"
 #include "reprojection.glsl"
+#include "upscale_layout.glsl"
 
 uniform sampler2D u_clouds;        // this frame's samples, one texel per block
 uniform sampler2D u_depth;         // their cloud depth [m]
@@ -42,8 +43,13 @@ layout(location = 1) out vec4 o_count;
 #define UPSCALE_BLOCK 4
 #endif
 
+// The block's texel of this frame's samples (the nearest block, for one outside the frame).
+ivec2 sampleTexel(ivec2 block) {
+    return texelOfBlock(clamp(block, ivec2(0), ivec2(u_upscaleLayout.y, textureSize(u_clouds, 0).y) - 1));
+}
+
 vec4 sampleOf(ivec2 block) {
-    return texelFetch(u_clouds, clamp(block, ivec2(0), textureSize(u_clouds, 0) - 1), 0);
+    return texelFetch(u_clouds, sampleTexel(block), 0);
 }
 
 // The history at this pixel, reprojected by the camera's motion; .a < 0 where it saw nothing.
@@ -57,7 +63,7 @@ vec4 reprojectedHistory(ivec2 pixel, ivec2 block, out vec2 samples) {
     }
     vec2 uv = (vec2(pixel) + 0.5) * u_renderScale / u_resolution;
     vec3 ray = cameraRayOf(u_cameraPosition, u_cameraTarget, u_fov, uv);
-    float depth = texelFetch(u_depth, clamp(block, ivec2(0), textureSize(u_depth, 0) - 1), 0).r;
+    float depth = texelFetch(u_depth, sampleTexel(block), 0).r;
     vec2 texel = projectToFrame(u_historyPosition, u_historyTarget, u_historyFov, u_cameraPosition + ray * depth)
                  * u_resolution / u_renderScale;
 #else
