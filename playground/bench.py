@@ -42,8 +42,9 @@ its converged image (the window after N frames) against the reference's image (R
 PSNR of the tone-mapped 8-bit image, in [0, 1]), and with ``--truth-spp`` the error of its
 clouds' light against the path-traced truth of the same view (below). The timed frames go
 round the rungs, one frame of each at a time, so that other work on the machine slows all
-rungs alike; each rung has a renderer of its own, so its cached passes (the atmosphere's
-tables, the cloud shadow map) are built in its warm-up and kept, as in a window whose view
+rungs alike (a fast rung's timed frame after an untimed one of its own: FAST_FRAME_MS); each
+rung has a renderer of its own, so its cached passes (the atmosphere's tables, the cloud shadow
+map) are built in its warm-up and kept, as in a window whose view
 is still. One renderer for all rungs rebuilt them at every frame, since their programs
 differ by the rungs' defines: at quarter resolution that timed 218 ms a frame, of which the
 clouds, resolve and present passes took 40 (see run_ladder).
@@ -86,6 +87,15 @@ from .upscale import frames_to_converge
 
 #: The reference's step, the talk's 9 m.
 REFERENCE_STEP = 9.0
+
+#: A rung whose first frame takes less than this [ms] is fast: it warms up with two frames more, and
+#: each of its timed frames follows one of its own, as in a window at a still view. The first frame
+#: after another rung's pays for the caches that rung emptied: at 640x360 a temporal-upscaling frame
+#: after a light-volume frame took 9.9 ms, the next 8.7 (medians of 12).
+FAST_FRAME_MS = 500.0
+#: A rung whose first frame, which compiles its programs, takes less than this [ms] renders a second
+#: before it is judged fast or not.
+WARM_UP_AGAIN_MS = 5000.0
 
 #: What the reference turns off (and so what the rungs turn on).
 REFERENCE = {
@@ -231,10 +241,12 @@ def run_ladder(ctx, values: Mapping[str, Any], size: tuple[int, int], frames: in
 
     Each rung has a renderer of its own: its cached passes are built in its warm-up and
     kept, as at a still view. Each rung is warmed up first: its first frame compiles its
-    programs and builds its tables, and a fast rung (under half a second a frame) takes two
-    more. The timed frames then go round the rungs, one frame of each per round, so that a
-    machine whose speed varies (other work on its cores) slows every rung alike. Last, each
-    rung renders a whole window (N frames): its converged image.
+    programs and builds its tables; one under WARM_UP_AGAIN_MS takes a second, and a fast rung
+    (FAST_FRAME_MS, judged by its last frame) a third. The timed
+    frames then go round the rungs, one frame of each per round, so that a machine whose speed
+    varies (other work on its cores) slows every rung alike; a fast rung's timed frame follows an
+    untimed one of its own, so that it finds the caches as the frame before it left them, not as
+    the rung before it did. Last, each rung renders a whole window (N frames): its converged image.
     """
     from .pipeline import Renderer
 
@@ -254,13 +266,19 @@ def run_ladder(ctx, values: Mapping[str, Any], size: tuple[int, int], frames: in
         return result
 
     try:
+        fast = []
         for i in range(len(rungs)):
             renderers.append(Renderer(ctx, measure=True))
-            wall, _ = one(i)
-            for _ in range(2 if wall < 500.0 else 0):
+            wall, _ = one(i)  # it compiles the rung's programs (llvmpipe: at their first draw)
+            if wall < WARM_UP_AGAIN_MS:
+                wall, _ = one(i)
+            fast.append(wall < FAST_FRAME_MS)
+            if fast[i]:
                 one(i)
         for _ in range(frames):
             for i in range(len(rungs)):
+                if fast[i]:
+                    one(i)  # untimed: the caches back from the rung before
                 timed[i].append(one(i))
         results = []
         for i, (rung, rung_values) in enumerate(rungs):
@@ -377,7 +395,8 @@ def run_bench(args) -> int:
 
         # Frames per rung: a warm-up of 1 to 3, the timed ones, and a window for the image (and one
         # for its clouds' light, with a truth).
-        total = sum(3 + frames + (2 if truth_spp else 1) * frames_to_converge(v) for _, v in ladder(values))
+        # (a fast rung renders an untimed frame before each timed one)
+        total = sum(3 + 2 * frames + (2 if truth_spp else 1) * frames_to_converge(v) for _, v in ladder(values))
         with tqdm(total=total, desc="bench", unit="frame", file=sys.stderr, leave=False) as bar:
             def progress(name: str) -> None:
                 bar.set_description(name)

@@ -71,6 +71,10 @@ def test_run_ladder_measures_every_rung_against_the_reference():
     results = bench.run_ladder(context(), values, (32, 18), frames=1, progress=calls.append)
     assert [r.rung.name for r in results] == list(bench.RUNG_NAMES)
     assert set(calls) == set(bench.RUNG_NAMES)
+    # Every rung is fast here: three frames of warm-up each, then each timed frame after one of its own.
+    n = len(bench.RUNG_NAMES)
+    assert calls[:3 * n] == [name for name in bench.RUNG_NAMES for _ in range(3)]
+    assert calls[3 * n:5 * n] == [name for name in bench.RUNG_NAMES for _ in range(2)]
     ref = results[0]
     assert ref.speedup == 1.0 and math.isinf(ref.psnr_db) and ref.row()["psnr_db"] is None
     for r in results:
