@@ -56,7 +56,7 @@ def test_the_clouds_target_holds_every_block_once_its_column_groups_on_tiles_of_
     tiles = [set(x[real][group == g].astype(int) // RASTER_TILE) for g in range(UPSCALE_COLUMN_GROUPS)]
     assert all(tiles[g].isdisjoint(tiles[h]) for g in range(len(tiles)) for h in range(g))
     # (The blocks side by side, the target before the groups: 40 blocks across at 640x360 in one tile.
-    # Planted, a group's offset left out of blockOfTexel: 20 of the 40 block columns held twice.)
+    # Planted, a group's offset left out of blockOfTexel: the even block columns held twice, the odd ones by none.)
 
 
 def test_the_order_covers_the_block_in_16_frames_and_the_window_advances_per_visit():
