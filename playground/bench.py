@@ -88,8 +88,8 @@ from .upscale import frames_to_converge
 #: The reference's step, the talk's 9 m.
 REFERENCE_STEP = 9.0
 
-#: A rung whose first frame takes less than this [ms] is fast: it warms up with two frames more, and
-#: each of its timed frames follows one of its own, as in a window at a still view. The first frame
+#: A rung whose second frame takes less than this [ms] is fast: it warms up with a third, and each of
+#: its timed frames follows one of its own, as in a window at a still view. The first frame
 #: after another rung's pays for the caches that rung emptied: at 640x360 a temporal-upscaling frame
 #: after a light-volume frame took 9.9 ms, the next 8.7 (medians of 12).
 FAST_FRAME_MS = 500.0
@@ -242,8 +242,7 @@ def run_ladder(ctx, values: Mapping[str, Any], size: tuple[int, int], frames: in
     Each rung has a renderer of its own: its cached passes are built in its warm-up and
     kept, as at a still view. Each rung is warmed up first: its first frame compiles its
     programs and builds its tables; one under WARM_UP_AGAIN_MS takes a second, and a fast rung
-    (FAST_FRAME_MS, judged by its last frame) a third. The timed
-    frames then go round the rungs, one frame of each per round, so that a machine whose speed
+    (FAST_FRAME_MS, judged by its last frame) a third. The timed frames then go round the rungs, one frame of each per round, so that a machine whose speed
     varies (other work on its cores) slows every rung alike; a fast rung's timed frame follows an
     untimed one of its own, so that it finds the caches as the frame before it left them, not as
     the rung before it did. Last, each rung renders a whole window (N frames): its converged image.

@@ -532,7 +532,14 @@ def _trapezoid_inverse(g) -> tuple[float, float]:
     return (1.0 / (max(g[1], g[0] + 1e-4) - g[0]), 1.0 / (max(g[3], g[2] + 1e-4) - g[2]))
 
 
-#: Uniforms derived from the parameters: the reciprocals the model multiplies by at every sample. A
+def light_volume_warp(values: Mapping[str, Any]) -> float:
+    """L of the light volume's warp x = a (e^(|s| L) - 1) from slice coordinate s in [-1, 1] to the offset
+    from its centre (a = light_volume_near): the slice reaches max_distance at s = 1."""
+    return math.log1p(float(values["max_distance"]) / float(values["light_volume_near"]))
+
+
+#: Uniforms derived from the parameters: the reciprocals the model multiplies by at every sample (and the
+#: light volume's warp, a logarithm). A
 #: software rasteriser pays a division several times a multiplication, and nothing hoists a uniform's
 #: reciprocal out of a shader's loop (the clouds pass at 640x360: 12 % of its time).
 #: (GLSL type, name, value from the parameters, comment)
@@ -548,15 +555,9 @@ DERIVED_UNIFORMS: tuple[tuple[str, str, Callable[[Mapping[str, Any]], Any], str]
      "1 / the stratus gradient's rise and fall widths"),
     ("vec2", "u_cumulusGradientInverse", lambda v: _trapezoid_inverse(v["cumulus_gradient"]),
      "1 / the cumulus gradient's rise and fall widths"),
-    ("float", "u_lightVolumeWarp", lambda v: light_volume_warp(v),
+    ("float", "u_lightVolumeWarp", light_volume_warp,
      "ln(1 + max_distance / light_volume_near), the light volume's warp (lighting/light_volume.glsl)"),
 )
-
-
-def light_volume_warp(values: Mapping[str, Any]) -> float:
-    """L of the light volume's warp x = a (e^(|s| L) - 1) from slice coordinate s in [-1, 1] to the offset
-    from its centre (a = light_volume_near): the slice reaches max_distance at s = 1."""
-    return math.log1p(float(values["max_distance"]) / float(values["light_volume_near"]))
 
 
 def defines(values: Mapping[str, Any]) -> dict[str, int]:

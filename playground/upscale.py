@@ -34,6 +34,11 @@ UPSCALE_BLOCK = 4
 #: order, so that every 2, 4 and 8 consecutive frames spread their pixels evenly over the block.
 UPSCALE_ORDER = (0, 10, 8, 2, 5, 15, 13, 7, 1, 11, 9, 3, 4, 14, 12, 6)
 CYCLE = UPSCALE_BLOCK * UPSCALE_BLOCK
+#: Groups of block columns of the upscaling's clouds target, each starting on a tile of its own (below).
+UPSCALE_COLUMN_GROUPS = 2
+#: The side of the tiles a software rasteriser (Mesa's llvmpipe) bins a pass into and hands its threads:
+#: a pass within one tile runs on one thread.
+RASTER_TILE = 64
 
 
 def upscale_defines() -> dict[str, int]:
@@ -63,12 +68,6 @@ def frames_to_converge(values: Mapping[str, Any]) -> int:
     return int(values["taa_frames"]) * (CYCLE if upscaling(values) else 1)
 
 
-#: Groups of block columns of the upscaling's clouds target, each starting on a tile of its own (below).
-UPSCALE_COLUMN_GROUPS = 2
-#: The side of the tiles a software rasteriser (Mesa's llvmpipe) bins a pass into and hands its threads:
-#: a pass within one tile runs on one thread.
-RASTER_TILE = 64
-
 
 def upscale_blocks(render_size: tuple[int, int]) -> tuple[int, int]:
     """Blocks across and down the render pixels: one marched pixel each per frame."""
@@ -82,8 +81,11 @@ def upscale_layout(render_size: tuple[int, int]) -> tuple[int, int]:
     llvmpipe ran on one of its threads. The texels between groups stand for no block (the pass discards
     them; render/upscale_layout.glsl)."""
     across = upscale_blocks(render_size)[0]
-    per_group = -(-across // UPSCALE_COLUMN_GROUPS)
-    return (RASTER_TILE * -(-per_group // RASTER_TILE), across)
+    return (RASTER_TILE * -(-_columns_per_group(across) // RASTER_TILE), across)
+
+
+def _columns_per_group(across: int) -> int:
+    return -(-across // UPSCALE_COLUMN_GROUPS)
 
 
 def clouds_size(values: Mapping[str, Any], render_size: tuple[int, int]) -> tuple[int, int]:
@@ -92,8 +94,7 @@ def clouds_size(values: Mapping[str, Any], render_size: tuple[int, int]) -> tupl
     if not upscaling(values):
         return tuple(render_size)
     stride, across = upscale_layout(render_size)
-    per_group = -(-across // UPSCALE_COLUMN_GROUPS)
-    return ((UPSCALE_COLUMN_GROUPS - 1) * stride + per_group, upscale_blocks(render_size)[1])
+    return ((UPSCALE_COLUMN_GROUPS - 1) * stride + _columns_per_group(across), upscale_blocks(render_size)[1])
 
 
 @dataclass
