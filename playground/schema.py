@@ -565,7 +565,8 @@ def defines(values: Mapping[str, Any]) -> dict[str, int]:
 
     ``SHAPED_COVERAGE`` is 1 when a shape-by-height term is on (``coverage_shape`` or
     ``anvil_bias`` above 0): compiled out at their neutral values, since a software
-    rasteriser paid 15 % of the frame for the terms behind a uniform test. So are the
+    rasteriser paid 15 % of the frame for the terms behind a uniform test; ``ANVIL``
+    (``anvil_bias`` above 0) leaves the domes without the anvil's power. So are the
     detail's terms: ``DETAIL_BILLOWS`` (``detail_billow_height`` above 0) and
     ``CURL_DETAIL`` (``curl_strength`` above 0).
     """
@@ -575,6 +576,7 @@ def defines(values: Mapping[str, Any]) -> dict[str, int]:
             v = values[p.name]
             out[p.glsl_name] = p.choices.index(v) if p.type == "choice" else int(v)
     out["SHAPED_COVERAGE"] = int(values["coverage_shape"] > 0.0 or values["anvil_bias"] > 0.0)
+    out["ANVIL"] = int(values["anvil_bias"] > 0.0)
     out["DETAIL_BILLOWS"] = int(values["detail_billow_height"] > 0.0)
     out["CURL_DETAIL"] = int(values["curl_strength"] > 0.0)
     return out

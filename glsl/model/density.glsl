@@ -33,10 +33,14 @@ float profileFromWeather(vec4 weather, float h) {
     return c * heightGradient(cloudTypeFromWeather(weather), h);
 }
 
-float dimensionalProfile(vec3 p) {
-    float h = layerFraction(p);
+// The dimensional profile at p, whose height fraction is h (layerFraction(p), for a caller that needs it too).
+float dimensionalProfile(vec3 p, float h) {
     if (h < 0.0 || h > 1.0) return 0.0;
     return profileFromWeather(weatherAt(p.xz), h);
+}
+
+float dimensionalProfile(vec3 p) {
+    return dimensionalProfile(p, layerFraction(p));
 }
 
 // The base shape at mip level `level` of the base volume (0: full resolution).

@@ -17,21 +17,36 @@
 #include "params.glsl"
 #include "../common/math.glsl"
 
+// The anvil's share at height fraction h, anvil_bias smoothstep(0.6, 0.9, h). ANVIL (schema.defines): 1
+// when anvil_bias is above 0; at 0 the anvil is compiled out, as SHAPED_COVERAGE compiles out both
+// terms (below), so that the domes alone do not pay a power and a smoothstep at every sample.
+float anvilShare(float h) {
+#if ANVIL
+    return u_anvilBias * smoothstep(0.6, 0.9, h);
+#else
+    return 0.0;
+#endif
+}
+
 // The anvil's exponent at height fraction h (1: no spreading).
 float anvilExponent(float h) {
-    return 1.0 - 0.75 * u_anvilBias * smoothstep(0.6, 0.9, h);
+    return 1.0 - 0.75 * anvilShare(h);
 }
 
 // The domes' coverage threshold at height fraction h: it rises with h and gives way where the anvil spreads.
 float domeThreshold(float h) {
-    return u_coverageShape * h * h * (1.0 - u_anvilBias * smoothstep(0.6, 0.9, h));
+    return u_coverageShape * h * h * (1.0 - anvilShare(h));
 }
 
 // Coverage c (coverageFromNoise) shaped with the anvil's spread of height fraction hSpread and the
 // domes' threshold t (domeThreshold; the same h for a sample, see shapedCoverageBound).
 float shapedCoverageAt(float c, float hSpread, float threshold) {
     hSpread = saturate(hSpread);
-    float spread = u_anvilBias > 0.0 && c > 0.0 ? pow(c, anvilExponent(hSpread)) : c;
+#if ANVIL
+    float spread = c > 0.0 ? pow(c, anvilExponent(hSpread)) : c;
+#else
+    float spread = c;
+#endif
     return saturate((spread - threshold) / max(1.0 - threshold, 1e-4));
 }
 

@@ -61,12 +61,13 @@ vec2 mapPosition(vec2 uv) {
 // The cheap part of a sample: x = the profile view's density, or the base shape
 // (render/march.glsl); y = an upper bound of the full density from it alone.
 vec2 cheapDensity(vec3 p, NoiseLod lod) {
-    float dp = dimensionalProfile(p);
+    float h = layerFraction(p);
+    float dp = dimensionalProfile(p, h);
 #if VIEW == VIEW_PROFILE
     return vec2(dp * u_densityMultiplier);
 #else
     float base = baseDensity(p, dp, lod);
-    return vec2(base, densityBound(base, layerFraction(p)));
+    return vec2(base, densityBound(base, h));
 #endif
 }
 
@@ -178,69 +179,85 @@ void main() {
     vec4 state = vec4(0.0, 0.0, 0.0, 1.0);  // (in-scattered radiance, transmittance)
     float depthSum = 0.0;                    // sum of sample distance * opacity added
     float t = segment.x;
-    // Empty space and cloud are marched by two loops, one after the other, inside a loop
-    // over the ray's spans of cloud, and every loop tests its exit in its header. A
-    // software rasteriser (llvmpipe) runs a branch for its whole group of pixels whenever
-    // one pixel of the group takes it: one loop for both kinds of step would light every
-    // empty step of a group in which any pixel had found cloud.
 #if SKIP_EMPTY
     segment.y = boundedSegment(ro, rd, segment).y;  // its end (the start stays: the same steps up to there)
     LodScale lodAt = lodScale();  // the levels' per-ray constants
     float steps = 0.0;   // steps taken, in step_size lengths: a longer step counts as those it spans
     float budget = float(u_maxSteps);
     bool done = false;   // the ray exited early
-    for (int span = 0; span < u_maxSteps && steps < budget && t < segment.y && !done; ++span) {
+    // Empty space and cloud are marched by two loops, one after the other, inside a loop over the
+    // ray's spans of cloud. A software rasteriser (llvmpipe) runs a branch for its whole group of
+    // pixels whenever one pixel of the group takes it: one loop for both kinds of step would light
+    // every empty step of a group in which any pixel had found cloud. It also runs a loop's body for
+    // the whole group until the test that ends the loop, and leaves it only there: so every loop here
+    // tests its exit at the end of its body, which an `if` opens to the pixels still in it. A test in
+    // the loop's header ran one more body, for no pixel, each time a group left a loop (the clouds
+    // pass at 640x360: 13 % of its time).
+    bool spans = steps < budget && t < segment.y;  // this pixel marches a span
+    int span = 0;
+    do {
+        if (spans) {
   #if SPACE_SKIPPING
-        // Cells whose bound is at most u_skipDensity along the ray are crossed in one step, once a
-        // span: where the ray starts and where it leaves cloud (render/space_skipping.glsl). Not at
-        // every long step: llvmpipe runs the walk's `if` for its whole group of pixels at every step
-        // whenever one pixel of the group needs it, and the walk cost more than the steps it saved.
-        vec2 walk = walkEmptyCells(ro, rd, t, segment.y);
-        steps += (walk.x - t) / u_stepSize;
-        t = walk.x;
+            // Cells whose bound is at most u_skipDensity along the ray are crossed in one step, once a
+            // span: where the ray starts and where it leaves cloud (render/space_skipping.glsl). Not at
+            // every long step: llvmpipe runs the walk's `if` for its whole group of pixels at every step
+            // whenever one pixel of the group needs it, and the walk cost more than the steps it saved.
+            vec2 walk = walkEmptyCells(ro, rd, t, segment.y);
+            steps += (walk.x - t) / u_stepSize;
+            t = walk.x;
   #endif
-        // Long steps through empty space, on the cheap density, until a sample finds
-        // cloud; then the step back: the primary steps start one step before that sample.
-        bool found = false;
-        float bound = 0.0;  // the last sample's density bound, which caps the next primary step
-        while (steps < budget && t < segment.y && !found) {
-            float dtLong = min(stepLength(t) * u_emptyStepFactor, segment.y - t);
-            steps += dtLong / u_stepSize;
-            float ts = t + along * dtLong;
-            // Judged at the primary steps' level of detail, which the steps after finding cloud read.
-            bound = cheapDensity(ro + rd * ts, noiseLod(ts, lodAt)).y;
-            found = bound > u_skipDensity;
-            t = found ? max(t, ts - (1.0 + along) * stepLength(ts)) : t + dtLong;
-        }
-        // Primary steps with the detail noise and the lighting, until a run of empty samples.
-        int emptyRun = 0;
-        while (steps < budget && t < segment.y && emptyRun < EMPTY_RUN_TO_LONG_STEPS && !done) {
-            float dt = min(primaryStep(t, bound, stepsCapped(t, lodAt)), segment.y - t);
-            steps += dt / u_stepSize;
-            float ts = t + along * dt;
-            vec3 p = ro + rd * ts;
-            t += dt;
-            NoiseLod lod = noiseLod(ts, lodAt);
-            vec2 cheap = cheapDensity(p, lod);
-            bool empty = cheap.y <= u_skipDensity;  // at most this dense: no detail, no lighting
-            bound = cheap.y;
-            emptyRun = empty ? emptyRun + 1 : 0;
-            float rho = empty ? 0.0 : fullDensity(p, cheap, lod);
+            // Long steps through empty space, on the cheap density, until a sample finds
+            // cloud; then the step back: the primary steps start one step before that sample.
+            float bound = 0.0;  // the last sample's density bound, which caps the next primary step
+            bool longSteps = steps < budget && t < segment.y;
+            do {
+                if (longSteps) {
+                    float dtLong = min(stepLength(t) * u_emptyStepFactor, segment.y - t);
+                    steps += dtLong / u_stepSize;
+                    float ts = t + along * dtLong;
+                    // Judged at the primary steps' level of detail, which the steps after finding cloud read.
+                    bound = cheapDensity(ro + rd * ts, noiseLod(ts, lodAt)).y;
+                    bool found = bound > u_skipDensity;
+                    t = found ? max(t, ts - (1.0 + along) * stepLength(ts)) : t + dtLong;
+                    longSteps = !found && steps < budget && t < segment.y;
+                }
+            } while (longSteps);
+            // Primary steps with the detail noise and the lighting, until a run of empty samples.
+            int emptyRun = 0;
+            bool primarySteps = steps < budget && t < segment.y;
+            do {
+                if (primarySteps) {
+                    float dt = min(primaryStep(t, bound, stepsCapped(t, lodAt)), segment.y - t);
+                    steps += dt / u_stepSize;
+                    float ts = t + along * dt;
+                    vec3 p = ro + rd * ts;
+                    t += dt;
+                    NoiseLod lod = noiseLod(ts, lodAt);
+                    vec2 cheap = cheapDensity(p, lod);
+                    bool empty = cheap.y <= u_skipDensity;  // at most this dense: no detail, no lighting
+                    bound = cheap.y;
+                    emptyRun = empty ? emptyRun + 1 : 0;
+                    float rho = empty ? 0.0 : fullDensity(p, cheap, lod);
   #if VIEW == VIEW_PROFILE || VIEW == VIEW_DENSITY
-            float tauSun = 0.0;
+                    float tauSun = 0.0;
   #else
     #if LIGHT_VOLUME
-            float tauSun = rho > 0.0 ? lightOpticalDepth(p, sunDir, lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
+                    float tauSun = rho > 0.0 ? lightOpticalDepth(p, sunDir, lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
     #else
-            float tauSun = rho > 0.0 ? marchOpticalDepth(p, sunDir, true, lightStepsAt(lod), lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
+                    float tauSun = rho > 0.0 ? marchOpticalDepth(p, sunDir, true, lightStepsAt(lod), lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
     #endif
   #endif
-            float before = state.a;
-            state = marchStep(state, p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc, dt);
-            depthSum += ts * (before - state.a);
-            done = state.a < u_earlyExitTransmittance;
+                    float before = state.a;
+                    state = marchStep(state, p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc, dt);
+                    depthSum += ts * (before - state.a);
+                    done = state.a < u_earlyExitTransmittance;
+                    primarySteps = steps < budget && t < segment.y && emptyRun < EMPTY_RUN_TO_LONG_STEPS && !done;
+                }
+            } while (primarySteps);
+            ++span;
+            spans = span < u_maxSteps && steps < budget && t < segment.y && !done;
         }
-    }
+    } while (spans);
 #else
     // The reference: every noise, the light march and the lighting at every step.
     bool done = false;
