@@ -100,7 +100,7 @@ class ResolvePass(Pass):
         pad = MAX_TAA_FRAMES - n
         cams = [s.camera or frame.camera for s in frame.slots] + [frame.camera] * pad
         return {
-            "u_frames": units, "u_current": frame.slots.index(frame.slot),
+            "u_frames": units,
             "u_valid": [int(v) for v in frame.valid] + [0] * pad,
             "u_moved": [int(m) for m in frame.moved] + [0] * pad,
             "u_anyMoved": any(frame.moved),
@@ -216,7 +216,8 @@ def default_passes() -> list[Pass]:
                            "u_skyAmbientLut": "sky_ambient_lut", "u_aerialPerspectiveLut": "aerial_perspective_lut",
                            "u_coverageMajorant": SKIP_MAJORANT.name, "u_lightVolume": "light_volume"},
                    size=Size.RENDER, enabled=_real_time),
-        ResolvePass("resolve", "render/resolve.frag", inputs={"u_depth": "depth"}, size=Size.RENDER,
+        ResolvePass("resolve", "render/resolve.frag", inputs={"u_currentFrame": "clouds", "u_depth": "depth"},
+                    size=Size.RENDER,
                     enabled=_resolved),
         # Or, with temporal upscaling (playground/upscale.py), the image from a sixteenth of the pixels
         # and the reprojected history, in the resolve's place.

@@ -35,14 +35,14 @@ def append(path, text: str) -> None:
 
 @window
 def test_a_uniform_whose_type_changes_keeps_the_last_good_program_with_one_message(live, shaders):
-    """An edit turning ``uniform int u_current`` into ``ivec2`` compiles, but the host sends an int:
+    """An edit turning ``uniform int u_valid[]`` into ``ivec2`` compiles, but the host sends ints:
     the program is refused (before, moderngl's TypeError killed the window)."""
     resolve = shaders / "render/resolve.frag"
     good = live.last_scene.copy()
-    text = resolve.read_text().replace("uniform int u_current;", "uniform ivec2 u_current;")
-    resolve.write_text(re.sub(r"\bu_current\b(?!;)", "u_current.x", text))
-    step_until(live, lambda: any("u_current is ivec2" in line for line in live.overlay_lines()), 10)
-    (line,) = [line for line in live.overlay_lines() if "u_current" in line]
+    text = resolve.read_text().replace("uniform int u_valid[", "uniform ivec2 u_valid[")
+    resolve.write_text(text.replace("u_valid[slot]", "u_valid[slot].x"))
+    step_until(live, lambda: any("u_valid is ivec2" in line for line in live.overlay_lines()), 10)
+    (line,) = [line for line in live.overlay_lines() if "u_valid" in line]
     assert "resolve.frag" in line and "the host sets int" in line
     live.step()
     assert np.abs(live.last_scene.astype(float) - good).mean() < 2.0  # the last good program still draws

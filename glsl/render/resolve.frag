@@ -24,8 +24,8 @@
 const int MAX_TAA_FRAMES = 8;
 
 uniform sampler2D u_frames[MAX_TAA_FRAMES];  // the window's frames (rgb radiance, a transmittance)
+uniform sampler2D u_currentFrame;             // the current frame (its slot among u_frames too)
 uniform sampler2D u_depth;                    // the current frame's cloud depth [m]
-uniform int u_current;                         // slot of the current frame
 uniform int u_valid[MAX_TAA_FRAMES];           // 1: the slot holds a frame of the window
 uniform int u_moved[MAX_TAA_FRAMES];           // 1: the slot's camera is not the current one
 uniform bool u_anyMoved;
@@ -66,20 +66,11 @@ void addFrame(sampler2D frame, int slot, inout vec4 sum, inout float count) {
 #endif
 }
 
-// The current frame's slot, read with a constant index (GLSL 3.30 allows no other).
+// The current frame at a pixel, clamped to its edges. Its own sampler: a slot of u_frames is read
+// with a constant index only (GLSL 3.30), and a switch over the slots fetched from all of them in a
+// software rasteriser, which runs every branch.
 vec4 fetchCurrent(ivec2 pixel) {
-    ivec2 size = textureSize(u_frames[0], 0);
-    pixel = clamp(pixel, ivec2(0), size - 1);
-    switch (u_current) {
-        case 0: return texelFetch(u_frames[0], pixel, 0);
-        case 1: return texelFetch(u_frames[1], pixel, 0);
-        case 2: return texelFetch(u_frames[2], pixel, 0);
-        case 3: return texelFetch(u_frames[3], pixel, 0);
-        case 4: return texelFetch(u_frames[4], pixel, 0);
-        case 5: return texelFetch(u_frames[5], pixel, 0);
-        case 6: return texelFetch(u_frames[6], pixel, 0);
-        default: return texelFetch(u_frames[7], pixel, 0);
-    }
+    return texelFetch(u_currentFrame, clamp(pixel, ivec2(0), textureSize(u_currentFrame, 0) - 1), 0);
 }
 
 void main() {
@@ -123,5 +114,5 @@ void main() {
 #if TAA_FRAMES > 7
     addFrame(u_frames[7], 7, sum, count);
 #endif
-    o_resolved = count > 0.0 ? sum / count : fetchCurrent(pixel);
+    o_resolved = sum / count;  // the current frame's slot is always in the window: count >= 1
 }
