@@ -75,7 +75,7 @@ class CloudsPass(Pass):
 
     def extra_defines(self, values: Mapping[str, Any], frame: Frame | None = None) -> dict[str, int]:
         return {"TEMPORAL_UPSCALE": int(upscaling(values)), **upscale_defines(), **SKIP_MAJORANT.defines(),
-                **light_volume_defines()}
+                **light_volume_defines(), **super().extra_defines(values, frame)}
 
     def output(self, renderer: "Renderer", frame: Frame) -> moderngl.Framebuffer:
         return frame.slot.fbo

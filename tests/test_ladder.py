@@ -205,6 +205,31 @@ def test_skipping_low_density_changes_the_image_by_less_than_a_bound(r, changes,
     assert e_rmse <= bound_rmse and e_max <= bound_max, (e_rmse, e_max)
 
 
+def test_the_march_lights_its_samples_alike_in_stretches_of_any_length(r):
+    """The march lights its lit samples after each stretch of at most LIT_SAMPLES (8) of them, and a
+    stretch that fills goes on in the next: with stretches of one sample, every lit sample after the
+    first a stretch resumed, the clouds target is the default's."""
+    from playground.frame import default_passes
+
+    values = fast_values()  # variable steps, capped in far cloud by the last sample's bound, which resuming keeps
+    image(r, values)
+    stretches_of_8 = r.read_float("clouds")
+    passes = default_passes()
+    next(p for p in passes if p.name == "clouds").defines = lambda v: {"LIT_SAMPLES": 1}
+    one = Renderer(context(), passes=passes)
+    try:
+        image(one, values)
+        stretches_of_1 = one.read_float("clouds")
+    finally:
+        one.release()
+    lit = stretches_of_8[..., 3] < 0.99
+    assert lit.mean() > 0.2  # a quarter of the view is cloud
+    np.testing.assert_allclose(stretches_of_1, stretches_of_8, rtol=1e-5, atol=1e-6)
+    # Measured: equal. With a full stretch ending its span (resume never set, the nearest wrong code:
+    # the next stretch starts a span, its long step and bound anew) 8 % of the cloud's texels differ,
+    # by up to 0.34 in transmittance.
+
+
 def test_the_reference_rung_reaches_the_end_of_every_ray(r):
     """The bench's view limits: more steps than that change nothing."""
     values = fast_values(max_distance=5000.0)

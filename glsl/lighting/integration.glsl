@@ -25,9 +25,15 @@ float oneMinusExpOverX(float x) {
     return x < 0.05 ? 1.0 - x * (0.5 - x * (1.0 / 6.0 - x / 24.0)) : (1.0 - exp(-x)) / x;
 }
 
+// The share of its source S that a step scatters in before the transmittance to its start
+// (L += T S share): Hillaire's, dx (1 - exp(-sigmaT dx)) / (sigmaT dx), or the naive sum's dx.
+float stepShare(float sigmaT, float dx, bool hillaire) {
+    return hillaire ? dx * oneMinusExpOverX(sigmaT * dx) : dx;
+}
+
 // The light a step scatters in before the transmittance to its start: Hillaire's or the naive sum.
 vec3 stepInscatter(vec3 source, float sigmaT, float dx, bool hillaire) {
-    return hillaire ? source * dx * oneMinusExpOverX(sigmaT * dx) : source * dx;
+    return source * stepShare(sigmaT, dx, hillaire);
 }
 
 vec4 integrateStepHillaire(vec4 state, vec3 source, float sigmaT, float dx) {

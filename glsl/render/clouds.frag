@@ -136,21 +136,48 @@ vec3 rayOrders[MAX_SCATTERING_OCTAVES] = vec3[MAX_SCATTERING_OCTAVES](vec3(0.0),
                                                                       vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0));
 #endif
 
-// One step of the march: its sample's source integrated over dt into state (and, with
-// ms_model = slab, its octaves into rayOctaves; with escape, into rayOrders).
-vec4 marchStep(vec4 state, vec3 p, float rho, float tauSun, float cosTheta, vec3 sun, vec3 abc, float dt) {
-    float sigmaT = u_sigmaS + u_sigmaA;
-    vec3 source = inScatteredSource(p, rho, tauSun, cosTheta, sun, abc);
+// The light a sample in-scatters toward the camera, times `weight`: the transmittance to the start of
+// its step times the step's share of its source (lighting/integration.glsl's stepShare). With
+// ms_model = slab its octaves go into rayOctaves, with escape into rayOrders, weighted alike.
+vec3 sampleLight(vec3 p, float rho, float tauSun, float cosTheta, vec3 sun, vec3 abc, float weight) {
 #if SLAB_OCTAVES
-    vec3 octaves = u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 1, u_msOctaves, abc.x), rho);
-    rayOctaves += state.a * stepInscatter(octaves, sigmaT * rho, dt, HILLAIRE != 0);
+    rayOctaves += weight * u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 1, u_msOctaves, abc.x), rho);
 #endif
 #if ESCAPE_OCTAVES
-    vec3 light = state.a * stepInscatter(u_sigmaS * rho * sun * powdered(1.0, rho), sigmaT * rho, dt, HILLAIRE != 0);
-    gatherOctaves(rayOrders, rayPhases, tauSun, u_msOctaves, abc.x, light);
+    gatherOctaves(rayOrders, rayPhases, tauSun, u_msOctaves, abc.x, weight * u_sigmaS * rho * sun * powdered(1.0, rho));
 #endif
-    return integrateStep(state, source, sigmaT * rho, dt, HILLAIRE != 0);
+    return weight * inScatteredSource(p, rho, tauSun, cosTheta, sun, abc);
 }
+
+// The optical depth toward the sun from p, a sample of density rho > 0 read at `lod` (0 where rho is 0).
+float sunOpticalDepth(vec3 p, vec3 sunDir, float rho, NoiseLod lod) {
+#if VIEW == VIEW_PROFILE || VIEW == VIEW_DENSITY
+    return 0.0;
+#elif LIGHT_VOLUME
+    return rho > 0.0 ? lightOpticalDepth(p, sunDir, lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
+#else
+    return rho > 0.0 ? marchOpticalDepth(p, sunDir, true, lightStepsAt(lod), lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
+#endif
+}
+
+// Most lit samples (density above 0) that the march keeps before it lights them (LitSamples). A define,
+// so that a test can make every stretch one sample long (tests/test_ladder.py).
+#ifndef LIT_SAMPLES
+#define LIT_SAMPLES 8
+#endif
+
+// The lit samples of a stretch of the march, lit after it: where each lies along the ray, its density,
+// and the weight of its light (sampleLight). The march's transmittance needs the densities alone, so
+// the light toward the sun and the lighting wait until the stretch is marched: a software rasteriser
+// (llvmpipe) runs a loop's body for its whole group of pixels while one of them is in it, and lit in
+// the loop of primary steps, every primary step of a group paid for the light of any one of its pixels
+// (per pixel of a 640x360 frame, 3.5 primary steps, 1.1 of them lit).
+struct LitSamples {
+    int count;
+    float at[LIT_SAMPLES];
+    float rho[LIT_SAMPLES];
+    float weight[LIT_SAMPLES];
+};
 
 void main() {
 #if TEMPORAL_UPSCALE
@@ -195,68 +222,102 @@ void main() {
     // pass at 640x360: 13 % of its time).
     bool spans = steps < budget && t < segment.y;  // this pixel marches a span
     int span = 0;
+    float bound = 0.0;  // the last sample's density bound, which caps the next primary step
+    int emptyRun = 0;   // consecutive empty primary samples
+    // The march goes in stretches of at most LIT_SAMPLES lit samples, each lit after it is marched.
+    // A stretch ends where the ray does, or where its samples fill: the next one then goes on with the
+    // run of primary steps it was in (`resume`), or with the next span. At 640x360, 0.4 % of the
+    // pixels have more than eight.
+    LitSamples lit;
+    bool resume = false;
     do {
-        if (spans) {
+        lit.count = 0;
+        do {
+            if (spans) {
+                if (!resume) {
   #if SPACE_SKIPPING
-            // Cells whose bound is at most u_skipDensity along the ray are crossed in one step, once a
-            // span: where the ray starts and where it leaves cloud (render/space_skipping.glsl). Not at
-            // every long step: llvmpipe runs the walk's `if` for its whole group of pixels at every step
-            // whenever one pixel of the group needs it, and the walk cost more than the steps it saved.
-            vec2 walk = walkEmptyCells(ro, rd, t, segment.y);
-            steps += (walk.x - t) / u_stepSize;
-            t = walk.x;
+                    // Cells whose bound is at most u_skipDensity along the ray are crossed in one step,
+                    // once a span: where the ray starts and where it leaves cloud
+                    // (render/space_skipping.glsl). Not at every long step: llvmpipe runs the walk's `if`
+                    // for its whole group of pixels at every step whenever one pixel of the group needs
+                    // it, and the walk cost more than the steps it saved.
+                    vec2 walk = walkEmptyCells(ro, rd, t, segment.y);
+                    steps += (walk.x - t) / u_stepSize;
+                    t = walk.x;
   #endif
-            // Long steps through empty space, on the cheap density, until a sample finds
-            // cloud; then the step back: the primary steps start one step before that sample.
-            float bound = 0.0;  // the last sample's density bound, which caps the next primary step
-            bool longSteps = steps < budget && t < segment.y;
-            do {
-                if (longSteps) {
-                    float dtLong = min(stepLength(t) * u_emptyStepFactor, segment.y - t);
-                    steps += dtLong / u_stepSize;
-                    float ts = t + along * dtLong;
-                    // Judged at the primary steps' level of detail, which the steps after finding cloud read.
-                    bound = cheapDensity(ro + rd * ts, noiseLod(ts, lodAt)).y;
-                    bool found = bound > u_skipDensity;
-                    t = found ? max(t, ts - (1.0 + along) * stepLength(ts)) : t + dtLong;
-                    longSteps = !found && steps < budget && t < segment.y;
+                    // Long steps through empty space, on the cheap density, until a sample finds
+                    // cloud; then the step back: the primary steps start one step before that sample.
+                    bound = 0.0;
+                    bool longSteps = steps < budget && t < segment.y;
+                    do {
+                        if (longSteps) {
+                            float dtLong = min(stepLength(t) * u_emptyStepFactor, segment.y - t);
+                            steps += dtLong / u_stepSize;
+                            float ts = t + along * dtLong;
+                            // Judged at the primary steps' level of detail, which the steps after finding
+                            // cloud read.
+                            bound = cheapDensity(ro + rd * ts, noiseLod(ts, lodAt)).y;
+                            bool found = bound > u_skipDensity;
+                            t = found ? max(t, ts - (1.0 + along) * stepLength(ts)) : t + dtLong;
+                            longSteps = !found && steps < budget && t < segment.y;
+                        }
+                    } while (longSteps);
+                    emptyRun = 0;
                 }
-            } while (longSteps);
-            // Primary steps with the detail noise and the lighting, until a run of empty samples.
-            int emptyRun = 0;
-            bool primarySteps = steps < budget && t < segment.y;
-            do {
-                if (primarySteps) {
-                    float dt = min(primaryStep(t, bound, stepsCapped(t, lodAt)), segment.y - t);
-                    steps += dt / u_stepSize;
-                    float ts = t + along * dt;
-                    vec3 p = ro + rd * ts;
-                    t += dt;
-                    NoiseLod lod = noiseLod(ts, lodAt);
-                    vec2 cheap = cheapDensity(p, lod);
-                    bool empty = cheap.y <= u_skipDensity;  // at most this dense: no detail, no lighting
-                    bound = cheap.y;
-                    emptyRun = empty ? emptyRun + 1 : 0;
-                    float rho = empty ? 0.0 : fullDensity(p, cheap, lod);
-  #if VIEW == VIEW_PROFILE || VIEW == VIEW_DENSITY
-                    float tauSun = 0.0;
-  #else
-    #if LIGHT_VOLUME
-                    float tauSun = rho > 0.0 ? lightOpticalDepth(p, sunDir, lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
-    #else
-                    float tauSun = rho > 0.0 ? marchOpticalDepth(p, sunDir, true, lightStepsAt(lod), lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
-    #endif
-  #endif
-                    float before = state.a;
-                    state = marchStep(state, p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc, dt);
-                    depthSum += ts * (before - state.a);
-                    done = state.a < u_earlyExitTransmittance;
-                    primarySteps = steps < budget && t < segment.y && emptyRun < EMPTY_RUN_TO_LONG_STEPS && !done;
+                // Primary steps with the detail noise, until a run of empty samples (or a full stretch).
+                bool primarySteps = steps < budget && t < segment.y;
+                do {
+                    if (primarySteps) {
+                        float dt = min(primaryStep(t, bound, stepsCapped(t, lodAt)), segment.y - t);
+                        steps += dt / u_stepSize;
+                        float ts = t + along * dt;
+                        vec3 p = ro + rd * ts;
+                        t += dt;
+                        NoiseLod lod = noiseLod(ts, lodAt);
+                        vec2 cheap = cheapDensity(p, lod);
+                        bool empty = cheap.y <= u_skipDensity;  // at most this dense: no detail, no lighting
+                        bound = cheap.y;
+                        emptyRun = empty ? emptyRun + 1 : 0;
+                        float rho = empty ? 0.0 : fullDensity(p, cheap, lod);
+                        if (rho > 0.0) {
+                            float sigma = sigmaT * rho;
+                            lit.at[lit.count] = ts;
+                            lit.rho[lit.count] = rho;
+                            lit.weight[lit.count] = state.a * stepShare(sigma, dt, HILLAIRE != 0);
+                            ++lit.count;
+                            float before = state.a;
+                            state.a *= beerLambert(sigma * dt);
+                            depthSum += ts * (before - state.a);
+                        }
+                        done = state.a < u_earlyExitTransmittance;
+                        primarySteps = steps < budget && t < segment.y && emptyRun < EMPTY_RUN_TO_LONG_STEPS && !done
+                                       && lit.count < LIT_SAMPLES;
+                    }
+                } while (primarySteps);
+                // Stopped by its full stretch alone, the run of primary steps goes on in the next one.
+                resume = lit.count == LIT_SAMPLES && steps < budget && t < segment.y
+                         && emptyRun < EMPTY_RUN_TO_LONG_STEPS && !done;
+                if (!resume) {
+                    ++span;
+                    spans = span < u_maxSteps && steps < budget && t < segment.y && !done;
                 }
-            } while (primarySteps);
-            ++span;
-            spans = span < u_maxSteps && steps < budget && t < segment.y && !done;
-        }
+            }
+        } while (spans && lit.count < LIT_SAMPLES);
+        // The stretch's light: toward the sun from each lit sample, and its lighting.
+        int k = 0;
+        bool lighting = lit.count > 0;
+        do {
+            if (lighting) {
+                float ts = lit.at[k];
+                vec3 p = ro + rd * ts;
+                float rho = lit.rho[k];
+                float tauSun = sunOpticalDepth(p, sunDir, rho, noiseLod(ts, lodAt));
+                state.rgb += sampleLight(p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc,
+                                         lit.weight[k]);
+                ++k;
+                lighting = k < lit.count;
+            }
+        } while (lighting);
     } while (spans);
 #else
     // The reference: every noise, the light march and the lighting at every step.
@@ -279,7 +340,10 @@ void main() {
         float tauSun = referenceOpticalDepth(p, sunDir);
   #endif
         float before = state.a;
-        state = marchStep(state, p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc, dt);
+        float sigma = sigmaT * rho;
+        state.rgb += sampleLight(p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc,
+                                 before * stepShare(sigma, dt, HILLAIRE != 0));
+        state.a *= beerLambert(sigma * dt);
         depthSum += ts * (before - state.a);
         done = state.a < u_earlyExitTransmittance;
     }
