@@ -341,7 +341,7 @@ PARAMS: tuple[Param, ...] = (
        "Water droplet diameter d of the Jendersie-d'Eon Mie fit (the talk's slide values are d = 10 um).", 5.0, 50.0,
        unit="um", requires={"phase_function": ("jendersie-deon",)}),
     # -- Ray march -------------------------------------------------------------------------------
-    _p("step_size", "float", 120.0, "march", "Length of a primary ray-march step.", 1.0, 2000.0, unit="m", log=True),
+    _p("step_size", "float", 160.0, "march", "Length of a primary ray-march step.", 1.0, 2000.0, unit="m", log=True),
     _p("max_steps", "int", 320, "march", "Most primary ray-march steps per pixel (a longer step counts as the step_size lengths it spans).", 8, 8192),
     _p("max_distance", "float", 80000.0, "march", "Farthest distance from the camera the march reaches.", 1000.0, 500000.0, unit="m", log=True),
     _p("light_steps", "int", 6, "march", "Steps of the march toward the sun at each sample.", 1, 32),
@@ -392,10 +392,10 @@ PARAMS: tuple[Param, ...] = (
     _p("empty_step_factor", "float", 2.0, "march",
        "Length of a step through empty space, in primary steps (1: no long steps).", 1.0, 8.0,
        requires={"skip_empty": (True,)}),
-    _p("step_growth", "float", 0.03, "march",
+    _p("step_growth", "float", 0.04, "march",
        "Variable step size: a step is at least this fraction of its distance from the camera (0: every step is step_size).",
        0.0, 0.05),
-    _p("taa_frames", "int", 3, "march",
+    _p("taa_frames", "int", 4, "march",
        "Unified temporal anti-aliasing: frames N of the sliding window, each weighted 1/N; frame k samples "
        "N-rooks cell k of the pixel and sub-segment k of each step (1: no temporal anti-aliasing).", 1, 8, kind="host"),
     _p("blue_noise", "bool", True, "march",

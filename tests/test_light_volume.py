@@ -80,8 +80,9 @@ def test_the_volume_reaches_every_sample_and_its_centre_follows_the_camera_by_wh
 def test_the_frame_with_the_volume_matches_the_frame_without_it():
     from playground.bench import rmse
 
-    marched = render(fast_values(light_volume=False), (64, 36))
-    volume = render(fast_values(light_volume=True), (64, 36))
+    view = dict(step_growth=0.03)  # the steps the bound was measured at
+    marched = render(fast_values(light_volume=False, **view), (64, 36))
+    volume = render(fast_values(light_volume=True, **view), (64, 36))
     assert rmse(volume, marched) < 0.0047
     # Measured: RMSE 0.0044 (47.1 dB, largest difference 22/255; the far samples differ the most: the
     # volume holds all the light steps at full detail where the march far away takes fewer, by the level of

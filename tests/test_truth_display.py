@@ -36,10 +36,10 @@ def test_the_difference_view_writes_truth_minus_real_time_radiance_into_a_float_
     """With --out FILE.npy the view gives the signed difference per channel: the truth's radiance at
     n samples minus the converged real-time image's, each rendered alone."""
     r = renderer()
-    size, n = (24, 14), 3
+    size, n = (24, 14), 5
     truth_alone = r.pass_named("truth")
     diff = render_radiance(r, fast_values(render_mode="difference"), size, spp=n)
-    assert truth_alone.samples == n  # max(spp, taa_frames) frames: the window full and n samples
+    assert truth_alone.samples == n  # max(spp, taa_frames) frames (n > taa_frames): the window full and n samples
     truth_alone.restart()  # the same view: the sums would otherwise go on to 2n
     truth = render_radiance(r, fast_values(render_mode="path-traced"), size, spp=n)
     real_time = render_radiance(r, fast_values(), size)

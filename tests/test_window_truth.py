@@ -69,7 +69,7 @@ def test_split_shows_the_real_time_image_left_and_the_truth_right(make_app):
     n = samples(app)
     assert n == 4 and readout(app)[0] == "truth: 4 samples per pixel"
     split = SIZE[0] // 2  # the first column of the truth's half, under the divider
-    real_time = reference(app, "real-time", 3).astype(int)  # one converged window (taa_frames 3)
+    real_time = reference(app, "real-time", app.values["taa_frames"]).astype(int)  # one converged window
     truth = reference(app, "path-traced", n).astype(int)
     # Measured: both halves 0 levels off their references (one pipeline, one context). Halves swapped
     # (the planted fault, inTruthHalf testing x < split): 145 and 141 levels; the two references differ
@@ -85,7 +85,7 @@ def test_difference_maps_truth_minus_real_time_luminance_through_the_diverging_s
     assert app.set_param("truth_difference_scale", 0.2)
     shown = scene_frames(app, 4).astype(float)
     n = samples(app)
-    real_time = reference(app, "real-time", 3, read="radiance")
+    real_time = reference(app, "real-time", app.values["taa_frames"], read="radiance")
     truth = reference(app, "path-traced", n, read="radiance")
     d = (truth - real_time) @ LUMINANCE / 0.2
     expected = diverging(d) * 255.0
