@@ -267,7 +267,10 @@ PARAMS: tuple[Param, ...] = (
     _p("ms_escape_depth", "float", 2.0, "lighting",
        "Optical depth of a view ray's cloud per mean depth of escape: the chance that light scattered in it "
        "scatters again, P = 1 - exp(-tau / D) (0: always).", 0.0, 50.0, requires={"ms_model": ("escape",)}),
-    _p("ms_octaves", "int", 4, "lighting", "Wrenninge's octave count N (1: single scattering only).", 1, 8),
+    _p("ms_octaves", "int", 4, "lighting",
+       "Wrenninge's octave count N (1: single scattering only). A define: the octaves' loops at every lit sample "
+       "are unrolled to N, where a uniform count ran all eight (the clouds pass at 640x360: 3 % of its time).",
+       1, 8, kind="define"),
     _p("ms_a", "float", 0.45, "lighting", "Wrenninge's a: optical-depth attenuation per octave.", 0.0, 1.0, requires={"ms_octaves": (2, 3, 4, 5, 6, 7, 8)}),
     _p("ms_b", "float", 0.55, "lighting", "Wrenninge's b: contribution per octave.", 0.0, 1.0, requires={"ms_octaves": (2, 3, 4, 5, 6, 7, 8)}),
     _p("ms_c", "float", 0.5, "lighting", "Wrenninge's c: phase eccentricity attenuation per octave (1: the talk's form).", 0.0, 1.0, requires={"ms_octaves": (2, 3, 4, 5, 6, 7, 8)}),

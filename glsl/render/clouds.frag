@@ -89,7 +89,7 @@ Ambient rayLight;
 #if MS_MODEL == MS_MODEL_SLAB || MS_MODEL == MS_MODEL_ESCAPE
   #define SOURCE_OCTAVES 1
 #else
-  #define SOURCE_OCTAVES u_msOctaves
+  #define SOURCE_OCTAVES MS_OCTAVES
 #endif
 
 // The in-scattered source sigma_s * L_scat at p (or the debug view's term) for
@@ -105,7 +105,7 @@ vec3 inScatteredSource(vec3 p, float rho, float tauSun, float cosTheta, vec3 sun
 #elif VIEW == VIEW_MULTIPLE && (MS_MODEL == MS_MODEL_SLAB || MS_MODEL == MS_MODEL_ESCAPE)
     return vec3(0.0);  // all in rayOctaves or rayOrders
 #elif VIEW == VIEW_MULTIPLE
-    return u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 1, u_msOctaves, abc.x), rho);
+    return u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 1, MS_OCTAVES, abc.x), rho);
 #elif VIEW == VIEW_AMBIENT
     return u_sigmaS * rho * ambientRadiance(rayLight, p, layerFraction(p));
 #else
@@ -141,10 +141,10 @@ vec3 rayOrders[MAX_SCATTERING_OCTAVES] = vec3[MAX_SCATTERING_OCTAVES](vec3(0.0),
 // ms_model = slab its octaves go into rayOctaves, with escape into rayOrders, weighted alike.
 vec3 sampleLight(vec3 p, float rho, float tauSun, float cosTheta, vec3 sun, vec3 abc, float weight) {
 #if SLAB_OCTAVES
-    rayOctaves += weight * u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 1, u_msOctaves, abc.x), rho);
+    rayOctaves += weight * u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 1, MS_OCTAVES, abc.x), rho);
 #endif
 #if ESCAPE_OCTAVES
-    gatherOctaves(rayOrders, rayPhases, tauSun, u_msOctaves, abc.x, weight * u_sigmaS * rho * sun * powdered(1.0, rho));
+    gatherOctaves(rayOrders, rayPhases, tauSun, MS_OCTAVES, abc.x, weight * u_sigmaS * rho * sun * powdered(1.0, rho));
 #endif
     return weight * inScatteredSource(p, rho, tauSun, cosTheta, sun, abc);
 }
@@ -200,7 +200,7 @@ void main() {
     float cosTheta = dot(rd, sunDir);  // between the sunlight's and the scattered light's directions
     float sigmaT = u_sigmaS + u_sigmaA;
     vec3 abc = vec3(u_msA, u_msB, u_msC);
-    octavePhases(cosTheta, u_msOctaves, abc, rayPhases);  // the phase is the same along the ray
+    octavePhases(cosTheta, MS_OCTAVES, abc, rayPhases);  // the phase is the same along the ray
     float along = segmentFraction(noise.z);  // where inside each step this frame samples
 
     vec4 state = vec4(0.0, 0.0, 0.0, 1.0);  // (in-scattered radiance, transmittance)
@@ -352,7 +352,7 @@ void main() {
     state.rgb += slabAlbedo(state.a, u_msSlabDepth) * rayOctaves;
 #endif
 #if ESCAPE_OCTAVES
-    state.rgb += rescatteredOctaves(rayOrders, u_msOctaves, state.a, u_msEscapeDepth);
+    state.rgb += rescatteredOctaves(rayOrders, MS_OCTAVES, state.a, u_msEscapeDepth);
 #endif
     float opacity = 1.0 - state.a;
     o_depth.r = opacity > 1e-4 ? depthSum / opacity : u_maxDistance;
