@@ -395,7 +395,7 @@ PARAMS: tuple[Param, ...] = (
     _p("empty_step_factor", "float", 2.0, "march",
        "Length of a step through empty space, in primary steps (1: no long steps).", 1.0, 8.0,
        requires={"skip_empty": (True,)}),
-    _p("step_growth", "float", 0.04, "march",
+    _p("step_growth", "float", 0.03, "march",
        "Variable step size: a step is at least this fraction of its distance from the camera (0: every step is step_size).",
        0.0, 0.05),
     _p("taa_frames", "int", 4, "march",

@@ -9,7 +9,7 @@
 // A sample stands for the pixel's width across the ray and for its step along it. With
 // the variable step size the far steps are many times wider than the pixel (3 % of the
 // distance against 0.3 % at fov 65 and 360 rows), and a jittered sample of noise whose
-// cells are smaller than its step aliases into grain that the three frames of the
+// cells are smaller than its step aliases into grain that the four frames of the
 // temporal window cannot average away; pre-filtered levels (the volumes' mipmaps, read
 // one level per fetch with textureLod) remove those cells before they are sampled. The
 // fade erodes by the detail's mean where its cells are lost, so density is conserved on
