@@ -31,22 +31,9 @@ float stepShare(float sigmaT, float dx, bool hillaire) {
     return hillaire ? dx * oneMinusExpOverX(sigmaT * dx) : dx;
 }
 
-// The light a step scatters in before the transmittance to its start: Hillaire's or the naive sum.
-vec3 stepInscatter(vec3 source, float sigmaT, float dx, bool hillaire) {
-    return source * stepShare(sigmaT, dx, hillaire);
-}
-
-vec4 integrateStepHillaire(vec4 state, vec3 source, float sigmaT, float dx) {
-    vec3 inscatter = source * dx * oneMinusExpOverX(sigmaT * dx);
-    return vec4(state.rgb + state.a * inscatter, state.a * beerLambert(sigmaT * dx));
-}
-
-vec4 integrateStepNaive(vec4 state, vec3 source, float sigmaT, float dx) {
-    return vec4(state.rgb + state.a * source * dx, state.a * beerLambert(sigmaT * dx));
-}
-
-// The step the renderer uses: Hillaire's when hillaire is true, else the naive sum.
+// One step of the march state (rgb: L, a: T): Hillaire's step when hillaire is true, else the naive
+// sum. The clouds pass applies the same share (render/clouds.frag, marchedStep), keeping a step's
+// light to find after its stretch is marched.
 vec4 integrateStep(vec4 state, vec3 source, float sigmaT, float dx, bool hillaire) {
-    return hillaire ? integrateStepHillaire(state, source, sigmaT, dx)
-                    : integrateStepNaive(state, source, sigmaT, dx);
+    return vec4(state.rgb + state.a * source * stepShare(sigmaT, dx, hillaire), state.a * beerLambert(sigmaT * dx));
 }

@@ -149,6 +149,16 @@ vec3 sampleLight(vec3 p, float rho, float tauSun, float cosTheta, vec3 sun, vec3
     return weight * inScatteredSource(p, rho, tauSun, cosTheta, sun, abc);
 }
 
+// A step of extinction sigma and length dt at distance ts, whose sample's light is not yet found: the
+// transmittance and the depth's sum go past it (the light's share of lighting/integration.glsl's
+// integrateStep), and the result is its light's weight for sampleLight.
+float marchedStep(inout vec4 state, inout float depthSum, float sigma, float dt, float ts) {
+    float before = state.a;
+    state.a *= beerLambert(sigma * dt);
+    depthSum += ts * (before - state.a);
+    return before * stepShare(sigma, dt, HILLAIRE != 0);
+}
+
 // The optical depth toward the sun from p, a sample of density rho > 0 read at `lod` (0 where rho is 0).
 float sunOpticalDepth(vec3 p, vec3 sunDir, float rho, NoiseLod lod) {
 #if VIEW == VIEW_PROFILE || VIEW == VIEW_DENSITY
@@ -219,7 +229,7 @@ void main() {
     // the whole group until the test that ends the loop, and leaves it only there: so every loop here
     // tests its exit at the end of its body, which an `if` opens to the pixels still in it. A test in
     // the loop's header ran one more body, for no pixel, each time a group left a loop (the clouds
-    // pass at 640x360: 13 % of its time).
+    // pass at 640x360: 17 % of its time).
     bool spans = steps < budget && t < segment.y;  // this pixel marches a span
     int span = 0;
     float bound = 0.0;  // the last sample's density bound, which caps the next primary step
@@ -280,14 +290,10 @@ void main() {
                         emptyRun = empty ? emptyRun + 1 : 0;
                         float rho = empty ? 0.0 : fullDensity(p, cheap, lod);
                         if (rho > 0.0) {
-                            float sigma = sigmaT * rho;
                             lit.at[lit.count] = ts;
                             lit.rho[lit.count] = rho;
-                            lit.weight[lit.count] = state.a * stepShare(sigma, dt, HILLAIRE != 0);
+                            lit.weight[lit.count] = marchedStep(state, depthSum, sigmaT * rho, dt, ts);
                             ++lit.count;
-                            float before = state.a;
-                            state.a *= beerLambert(sigma * dt);
-                            depthSum += ts * (before - state.a);
                         }
                         done = state.a < u_earlyExitTransmittance;
                         primarySteps = steps < budget && t < segment.y && emptyRun < EMPTY_RUN_TO_LONG_STEPS && !done
@@ -339,12 +345,8 @@ void main() {
         float rho = referenceDensity(p);
         float tauSun = referenceOpticalDepth(p, sunDir);
   #endif
-        float before = state.a;
-        float sigma = sigmaT * rho;
-        state.rgb += sampleLight(p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc,
-                                 before * stepShare(sigma, dt, HILLAIRE != 0));
-        state.a *= beerLambert(sigma * dt);
-        depthSum += ts * (before - state.a);
+        float weight = marchedStep(state, depthSum, sigmaT * rho, dt, ts);
+        state.rgb += sampleLight(p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc, weight);
         done = state.a < u_earlyExitTransmittance;
     }
 #endif
