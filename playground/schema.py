@@ -444,9 +444,9 @@ PARAMS: tuple[Param, ...] = (
        "covers the block in 16 frames, and the others are the history reprojected by the camera's motion and "
        "clamped to the new samples around them (the window's N samples of a pixel then take 16 N frames).",
        kind="host"),
-    _p("upsample_filter", "choice", "edge-aware", "output",
-       "How a reduced clouds pass is upsampled: bilinear, Catmull-Rom, or edge-aware (a joint bilateral on "
-       "transmittance that keeps cloud edges sharpest).",
+    _p("upsample_filter", "choice", "bilinear", "output",
+       "How a reduced clouds pass is upsampled: bilinear (the nearest to the full-resolution image, and the "
+       "cheapest), Catmull-Rom, or edge-aware (a joint bilateral on transmittance that keeps cloud edges sharpest).",
        kind="define", choices=("bilinear", "catmull-rom", "edge-aware"), requires={"render_scale": ("half", "quarter")}),
     _p("target_frame_ms", "float", 100.0, "output",
        "The live window's frame time to hold while the view moves: it lowers the render scale, then its own "
