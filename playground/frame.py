@@ -70,12 +70,44 @@ class Frame:
     camera: tuple = ()
 
 
+#: Texels a side of a cell of the clouds pass's geometry (render/clouds_cells.vert).
+CLOUD_CELL = 8
+#: The views in which the clouds pass writes, for a ray that meets no layer, (0, 0, 0, 1) and the depth
+#: max_distance, what its target is cleared to where it leaves cells out (CloudsPass.ground_cull).
+GROUND_CULL_VIEWS = ("final", "single", "multiple", "ambient", "cloud-light", "aerial")
+
+
 class CloudsPass(Pass):
-    """The ray march, into this frame's slot of the temporal window (colour and depth)."""
+    """The ray march, into this frame's slot of the temporal window (colour and depth). It draws its
+    target as cells (render/clouds_cells.vert) and leaves out those whose rays all meet the ground before
+    the layer, clearing the target first to what the march writes there."""
 
     def extra_defines(self, values: Mapping[str, Any], frame: Frame | None = None) -> dict[str, int]:
         return {"TEMPORAL_UPSCALE": int(upscaling(values)), **upscale_defines(), **SKIP_MAJORANT.defines(),
-                **light_volume_defines(), **super().extra_defines(values, frame)}
+                **light_volume_defines(), "CLOUD_CELL": CLOUD_CELL, "GROUND_CULL": int(self.ground_cull(values)),
+                **super().extra_defines(values, frame)}
+
+    @staticmethod
+    def ground_cull(values: Mapping[str, Any]) -> bool:
+        """Whether the pass leaves out the cells whose rays meet the ground first: in the views whose empty
+        ray it clears the target to, and not with temporal upscaling (whose target's texels are blocks)."""
+        return values["view"] in GROUND_CULL_VIEWS and not upscaling(values)
+
+    def geometry(self, size: tuple[int, int]) -> tuple[int, int]:
+        # A point a cell: squares, which a tiling rasteriser shades block by block, where two triangles
+        # a cell shaded the blocks on their shared edge twice (the clouds pass 20 % slower).
+        return moderngl.POINTS, (-(-size[0] // CLOUD_CELL)) * (-(-size[1] // CLOUD_CELL))
+
+    def execute(self, renderer, frame: Frame, program: moderngl.Program, uniforms: Mapping[str, Any],
+                fbo: moderngl.Framebuffer) -> None:
+        if self.ground_cull(frame.values):
+            fbo.use()
+            fbo.color_mask = [(True,) * 4, (False,) * 4]
+            fbo.clear(0.0, 0.0, 0.0, 1.0)
+            fbo.color_mask = [(False,) * 4, (True,) * 4]
+            fbo.clear(float(frame.values["max_distance"]), 0.0, 0.0, 0.0)
+            fbo.color_mask = [(True,) * 4, (True,) * 4]
+        renderer.draw_pass(self, program, uniforms, fbo)
 
     def output(self, renderer: "Renderer", frame: Frame) -> moderngl.Framebuffer:
         return frame.slot.fbo
@@ -211,7 +243,7 @@ def default_passes() -> list[Pass]:
         # The air between the camera and what it sees, 32 slices of 32x32 froxels, masked by the shadow map.
         Pass("aerial_perspective_lut", "atmosphere/aerial_perspective_lut.frag", inputs={**scattering, **shadow},
              size=_table_size(AERIAL_PERSPECTIVE_SIZE), cached=True, enabled=_atmosphere),
-        CloudsPass("clouds", "render/clouds.frag",
+        CloudsPass("clouds", "render/clouds.frag", vertex="render/clouds_cells.vert",
                    inputs={**noise, "u_blueNoiseTexture": "blue_noise", **transmittance, **shadow,
                            "u_skyAmbientLut": "sky_ambient_lut", "u_aerialPerspectiveLut": "aerial_perspective_lut",
                            "u_coverageMajorant": SKIP_MAJORANT.name, "u_lightVolume": "light_volume"},

@@ -136,7 +136,7 @@ def headless_context(backend: str = "egl") -> Iterator[moderngl.Context]:
 _OBJECT_KINDS = ("Program", "Shader", "VertexArray", "Texture", "Framebuffer", "Buffer")
 
 
-def live_objects(ctx: moderngl.Context, names: int = 8192) -> dict[str, int]:
+def live_objects(ctx: moderngl.Context, names: int = 65536) -> dict[str, int]:
     """Kind -> how many of GL names 1..``names`` are live objects of that kind in ``ctx`` (current),
     counted with glIsProgram and its kin: what leak tests and ``benchmarks/reload_leaks.py`` watch."""
     loader = getattr(getattr(ctx, "mglo", None), "_context", None)

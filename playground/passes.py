@@ -156,8 +156,10 @@ class ProgramStates:
         self._states.clear()
 
 
-def draw(states: ProgramStates, program: moderngl.Program, uniforms: Mapping[str, Any], where: str) -> None:
-    """Draw the full-screen triangle with ``program``, sending only the uniforms it has and that changed."""
+def draw(states: ProgramStates, program: moderngl.Program, uniforms: Mapping[str, Any], where: str,
+         geometry: tuple[int, int] = (moderngl.TRIANGLES, 3)) -> None:
+    """Draw ``geometry`` (a primitive and a vertex count: the full-screen triangle) with ``program``,
+    sending only the uniforms it has and that changed."""
     state = states.get(program)
     sent = state.sent
     for name, value in uniforms.items():
@@ -172,7 +174,7 @@ def draw(states: ProgramStates, program: moderngl.Program, uniforms: Mapping[str
             else:
                 member.value = value
         sent[name] = value
-    state.vao.render(moderngl.TRIANGLES, vertices=3)
+    state.vao.render(geometry[0], vertices=geometry[1])
 
 
 def check_program(program: moderngl.Program, uniforms: Mapping[str, Any], where: str) -> None:
@@ -214,6 +216,8 @@ class Pass:
     repeat_y : the target wraps vertically too (a tiling map).
     schema_defines : the schema's defines the shader reads (None: all of them). A pass that names them
         keeps one program, and so its cached result, when another define changes.
+    vertex : its vertex shader, relative to the glsl root (None: the full-screen triangle's); a pass
+        that names one gives what it draws (:meth:`geometry`).
     """
 
     name: str
@@ -229,6 +233,7 @@ class Pass:
     repeat_x: bool = False
     repeat_y: bool = False
     schema_defines: tuple[str, ...] | None = None
+    vertex: str | None = None
     #: times the pass has run (a cached pass: times its inputs changed)
     runs: int = field(default=0, init=False)
     #: version of its published texture, counted up on each run (what cached passes after it key on)
@@ -245,6 +250,11 @@ class Pass:
         if callable(self.size):
             return tuple(self.size(frame.values))
         return tuple(self.size)
+
+    def geometry(self, size: tuple[int, int]) -> tuple[int, int]:
+        """The primitive and the vertex count of one draw into a target of ``size``: the full-screen
+        triangle's."""
+        return moderngl.TRIANGLES, 3
 
     def is_enabled(self, values: Mapping[str, Any]) -> bool:
         return self.enabled is None or bool(self.enabled(values))

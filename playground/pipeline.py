@@ -298,7 +298,8 @@ class Renderer:
         defines = self._defines_of(values)
         if p.schema_defines is not None:
             defines = {name: defines[name] for name in p.schema_defines}
-        return self.programs.get(self._vertex, self._path(p)[0], {**defines, **extra})
+        vertex = self._vertex if p.vertex is None else self.glsl_root / p.vertex
+        return self.programs.get(vertex, self._path(p)[0], {**defines, **extra})
 
     def validate(self, key: tuple, program: moderngl.Program) -> None:
         """Check a rebuilt program before it replaces the last good one (the ProgramCache calls it).
@@ -332,7 +333,8 @@ class Renderer:
         for _ in range(2):
             self.ctx.finish()
             start = clock.perf_counter()
-            draw(self._states, program, {**frame.uniforms, **uniforms}, where)
+            draw(self._states, program, {**frame.uniforms, **uniforms, "u_targetSize": tuple(map(float, trial))},
+                 where, owner.geometry(trial))
             self.ctx.finish()
         seconds = (clock.perf_counter() - start) * (width * height) / (trial[0] * trial[1])
         self._states.prune(self.programs.programs)
@@ -441,6 +443,7 @@ class Renderer:
         self.jitter = (jitter, offset)
 
         self.ctx.disable(moderngl.BLEND | moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        self.ctx.enable(moderngl.PROGRAM_POINT_SIZE)  # a pass's points take their vertex shader's size
         ran: list[moderngl.Program] = []
         self.timings = {}
         self._rendering = state
@@ -521,7 +524,7 @@ class Renderer:
         fbo.viewport = (0, 0, *fbo.size)
         with self._timed(p.name):
             draw(self._states, program, {**uniforms, "u_targetSize": tuple(map(float, fbo.size))},
-                 self._path(p)[1])
+                 self._path(p)[1], p.geometry(fbo.size))
 
     def bindings(self) -> tuple[dict[str, Any], dict[str, Any], dict[str, int]]:
         """The last frame's uniforms, its sampler uniforms' textures (every pass's inputs) and

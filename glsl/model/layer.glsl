@@ -57,6 +57,20 @@ vec2 shellSegment(vec3 o, vec3 d, float maxDistance, float low, float high) {
     return vec2(max(t0, 0.0), min(t1, maxDistance));
 }
 
+// Whether the ray o + t d (d unit length) from below the layer meets the ground before it: then
+// shellSegment gives it no stretch of the layer. From altitude h_o in (0, cloud_bottom), it does where d
+// points into the ground's tangent cone, whose half-angle's cosine is sin(dip) = sqrt(h_o (2R + h_o)) / (R + h_o)
+// (written without cancellation), by more than `margin` in cosine. The directions it holds are a cap of
+// less than a hemisphere, so a spherical polygon whose corners all meet the ground does too: the clouds
+// pass leaves out cells of its target whose corners' rays do (render/clouds_cells.vert).
+bool meetsGroundFirst(vec3 o, vec3 d, float margin) {
+    float ho = altitude(o);
+    if (ho <= 0.0 || ho >= u_cloudBottom) return false;
+    vec3 up = normalize(vec3(o.x, o.y + u_planetRadius, o.z));
+    float sinDip = sqrt(ho * (2.0 * u_planetRadius + ho)) / (u_planetRadius + ho);
+    return dot(d, up) < -(sinDip + margin);
+}
+
 // The first stretch of the ray inside the layer (shellSegment between its base and top).
 vec2 layerSegment(vec3 o, vec3 d, float maxDistance) {
     return shellSegment(o, d, maxDistance, u_cloudBottom, u_cloudTop);

@@ -11,3 +11,8 @@ vec3 cameraRay(vec2 uv) {
     vec2 ndc = (uv * 2.0 - 1.0) * vec2(u_resolution.x / u_resolution.y, 1.0) * halfHeight;
     return normalize(forward + ndc.x * right + ndc.y * up);
 }
+
+// A point of the clouds target (in its pixels) as uv in [0, 1]^2 of the output frame.
+vec2 frameUv(vec2 pixel) {
+    return pixel * u_renderScale / u_resolution;
+}

@@ -14,6 +14,7 @@
 // generation", 1993; the talk's unified temporal anti-aliasing (docs/technique.md, section 3.2).
 
 #include "params.glsl"
+#include "camera.glsl"
 #include "upscale_layout.glsl"
 
 uniform sampler2D u_blueNoiseTexture;  // rgb = b1, b2, b3 in (0, 1), tiling, one texel per pixel
@@ -47,9 +48,4 @@ vec2 pixelOffset(vec2 b12) {
 // Where inside each step this frame samples: sub-segment u_taaIndex of u_taaFrames.
 float segmentFraction(float b3) {
     return (float(u_taaIndex) + b3) / float(u_taaFrames);
-}
-
-// A point of the clouds target (in its pixels) as uv in [0, 1]^2 of the output frame.
-vec2 frameUv(vec2 pixel) {
-    return pixel * u_renderScale / u_resolution;
 }
