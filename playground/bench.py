@@ -22,7 +22,8 @@ section 4), in the talk's order, each rung adding one optimisation to the last:
 ``space-skipping``
     past the talk's ladder, back at full resolution: the march crosses the cells of a coarse map of
     upper bounds of the density in one step where they hold no cloud (``space_skipping``,
-    playground/majorant.py);
+    playground/majorant.py), and the clouds pass leaves out the cells of its target whose rays all meet
+    the ground before the layer (``ground_cull``, glsl/render/clouds_cells.vert);
 ``light-volume``
     the optical depth toward the sun past the light march's first steps read from a few slices
     through the layer, built once per change of the clouds or the sun (``light_volume``,
@@ -109,6 +110,7 @@ REFERENCE = {
     "render_scale": "full",
     "temporal_upscale": False,
     "space_skipping": False,
+    "ground_cull": False,
     "light_volume": False,
 }
 
@@ -134,7 +136,8 @@ RUNGS: tuple[Rung, ...] = (
     Rung("level-of-detail", "noise levels, detail and light steps by the pixel's footprint", ("lod",)),
     Rung("half-resolution", "clouds pass at half of each side", sets={"render_scale": "half"}),
     Rung("quarter-resolution", "clouds pass at a quarter of each side", sets={"render_scale": "quarter"}),
-    Rung("space-skipping", "full resolution again; empty cells of a bound map crossed in one step",
+    Rung("space-skipping", "full resolution again; empty cells of a bound map crossed in one step, and the "
+         "target's cells whose rays meet the ground left out", ("ground_cull",),
          sets={"render_scale": "full", "space_skipping": True}),
     Rung("light-volume", "the sun's optical depth past the first light steps from slices through the layer",
          sets={"light_volume": True}),

@@ -89,9 +89,10 @@ class CloudsPass(Pass):
 
     @staticmethod
     def ground_cull(values: Mapping[str, Any]) -> bool:
-        """Whether the pass leaves out the cells whose rays meet the ground first: in the views whose empty
-        ray it clears the target to, and not with temporal upscaling (whose target's texels are blocks)."""
-        return values["view"] in GROUND_CULL_VIEWS and not upscaling(values)
+        """Whether the pass leaves out the cells whose rays meet the ground first (``ground_cull``): in the
+        views whose empty ray it clears the target to, and not with temporal upscaling (whose target's texels
+        are blocks)."""
+        return values["ground_cull"] and values["view"] in GROUND_CULL_VIEWS and not upscaling(values)
 
     def geometry(self, size: tuple[int, int]) -> tuple[int, int]:
         # A point a cell: squares, which a tiling rasteriser shades block by block, where two triangles
@@ -244,7 +245,8 @@ def default_passes() -> list[Pass]:
         Pass("aerial_perspective_lut", "atmosphere/aerial_perspective_lut.frag", inputs={**scattering, **shadow},
              size=_table_size(AERIAL_PERSPECTIVE_SIZE), cached=True, enabled=_atmosphere),
         CloudsPass("clouds", "render/clouds.frag", vertex="render/clouds_cells.vert",
-                   inputs={**noise, "u_blueNoiseTexture": "blue_noise", **transmittance, **shadow,
+                   inputs={**noise, "u_baseNoiseNearest": "noise.base_nearest", "u_blueNoiseTexture": "blue_noise",
+                           **transmittance, **shadow,
                            "u_skyAmbientLut": "sky_ambient_lut", "u_aerialPerspectiveLut": "aerial_perspective_lut",
                            "u_coverageMajorant": SKIP_MAJORANT.name, "u_lightVolume": "light_volume"},
                    size=Size.RENDER, enabled=_real_time),

@@ -156,6 +156,11 @@ class NoiseTextures:
     detail_minimum: float  # the detail FBM's least value (see detail_minimum)
     detail_maximum: float  # its greatest (see detail_maximum)
     detail_mean: float     # its mean (see detail_mean)
+    #: the base volume read through a sampler of its nearest texel at the nearest level: the long steps'
+    #: probe (NEAREST_PROBE, render/clouds.frag). textureLod, not texelFetch: llvmpipe takes a texelFetch's
+    #: level from the first pixel of each 2x2 quad, so that a fetch read the wrong texels where a quad's
+    #: levels differed (59 % of them, with levels 0-2 at random).
+    base_nearest: moderngl.Sampler | None = None
 
     @classmethod
     def create(cls, ctx: moderngl.Context, values: Mapping[str, object]) -> "NoiseTextures":
@@ -175,8 +180,10 @@ class NoiseTextures:
             return tex
 
         detail = arrays["detail"]
-        return cls(volume(arrays["base"]), volume(detail), plane(arrays["weather"]), plane(arrays["curl"]),
-                   detail_minimum(detail), detail_maximum(detail), detail_mean(detail))
+        base = volume(arrays["base"])
+        nearest = ctx.sampler(filter=(moderngl.NEAREST_MIPMAP_NEAREST, moderngl.NEAREST), texture=base)
+        return cls(base, volume(detail), plane(arrays["weather"]), plane(arrays["curl"]),
+                   detail_minimum(detail), detail_maximum(detail), detail_mean(detail), nearest)
 
     def use(self, first_unit: int) -> dict[str, int]:
         """Bind to consecutive texture units; return sampler uniform name -> unit."""
@@ -190,3 +197,5 @@ class NoiseTextures:
     def release(self) -> None:
         for tex in (self.base, self.detail, self.weather, self.curl):
             tex.release()
+        if self.base_nearest is not None:
+            self.base_nearest.release()

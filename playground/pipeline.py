@@ -195,6 +195,8 @@ class Renderer:
     _defines: tuple[Mapping[str, Any] | None, dict[str, int]] = (None, {})
     #: each pass's fragment shader's path and where its messages name it, found once
     _paths: dict[str, tuple[Path, str]] = field(default_factory=dict)
+    #: the texture units a pass bound sampler objects to (noise.base_nearest), unbound after it
+    _sampler_units: list[int] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         self.glsl_root = Path(self.glsl_root)
@@ -327,15 +329,18 @@ class Renderer:
         trial = (max(8, width // 8), max(8, height // 8))
         fbo = self.target("trial", trial, 4, "f4")
         uniforms = self._bind_inputs(owner, frame)
-        fbo.use()
-        fbo.viewport = (0, 0, *trial)
-        # Twice: the first draw also pays the driver's deferred compile (llvmpipe compiles there).
-        for _ in range(2):
-            self.ctx.finish()
-            start = clock.perf_counter()
-            draw(self._states, program, {**frame.uniforms, **uniforms, "u_targetSize": tuple(map(float, trial))},
-                 where, owner.geometry(trial))
-            self.ctx.finish()
+        try:
+            fbo.use()
+            fbo.viewport = (0, 0, *trial)
+            # Twice: the first draw also pays the driver's deferred compile (llvmpipe compiles there).
+            for _ in range(2):
+                self.ctx.finish()
+                start = clock.perf_counter()
+                draw(self._states, program, {**frame.uniforms, **uniforms, "u_targetSize": tuple(map(float, trial))},
+                     where, owner.geometry(trial))
+                self.ctx.finish()
+        finally:
+            self._unbind_samplers()
         seconds = (clock.perf_counter() - start) * (width * height) / (trial[0] * trial[1])
         self._states.prune(self.programs.programs)
         if seconds > self.frame_limit_s:
@@ -472,7 +477,16 @@ class Renderer:
                 texture = self._empty_texture()  # a pass left out of the frame reads as zero
             texture.use(unit)
             uniforms[sampler] = unit
+            if isinstance(texture, moderngl.Sampler):
+                self._sampler_units.append(unit)
         return {**uniforms, **p.extra_uniforms(self, frame, len(p.inputs))}
+
+    def _unbind_samplers(self) -> None:
+        """Unbind the sampler objects a pass bound: a unit's sampler overrides the filtering of every
+        texture bound to it after, whatever pass binds it."""
+        if self._sampler_units:
+            self.ctx.clear_samplers(min(self._sampler_units), max(self._sampler_units) + 1)
+            self._sampler_units.clear()
 
     def _check_samplers(self, p: Pass, program: moderngl.Program, uniforms: Mapping[str, Any]) -> None:
         """Every sampler the program reads must be bound by the pass: an unbound one reads unit 0,
@@ -504,7 +518,10 @@ class Renderer:
         # Each pass binds its target before its timer query begins: a tiling rasteriser
         # (llvmpipe) bins the query's begin into the scene of the bound framebuffer, so a
         # query begun earlier would also time the tail of the previous pass.
-        p.execute(self, frame, program, {**frame.uniforms, **uniforms}, fbo)
+        try:
+            p.execute(self, frame, program, {**frame.uniforms, **uniforms}, fbo)
+        finally:
+            self._unbind_samplers()
         p.ran(key if p.cached else None)
         p.publish(frame, fbo)
         frame.versions[p.name] = p.version

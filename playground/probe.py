@@ -178,6 +178,8 @@ def evaluate(
         k = int(np.frombuffer(fbo.read(viewport=(0, 0, 1, 1), components=4, dtype="f4", attachment=1), np.float32)[0])
     finally:
         unbind(ctx)
+        if any(isinstance(tex, moderngl.Sampler) for tex in (textures or {}).values()):
+            ctx.clear_samplers(len(arrays), len(arrays) + len(textures))  # a sampler object outlives the draw
         for obj in input_textures + objects:
             obj.release()
     values = values.reshape(-1, 4)[:n, :k]

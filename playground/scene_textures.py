@@ -70,8 +70,8 @@ class SceneTextures:
     def published(self) -> tuple[dict[str, Any], dict[str, int]]:
         """(name -> texture, name -> version) for the frame, after :meth:`prepare`."""
         n = self.noise
-        textures = {"noise.base": n.base, "noise.detail": n.detail, "noise.weather": n.weather,
-                    "noise.curl": n.curl, "blue_noise": self._blue_noise}
+        textures = {"noise.base": n.base, "noise.base_nearest": n.base_nearest, "noise.detail": n.detail,
+                    "noise.weather": n.weather, "noise.curl": n.curl, "blue_noise": self._blue_noise}
         versions = {name: self._noise_version for name in textures}
         textures["weather.paint"], versions["weather.paint"] = self._paint_layer(), self._paint_version
         return textures, versions

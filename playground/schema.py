@@ -369,6 +369,10 @@ PARAMS: tuple[Param, ...] = (
        "Empty space in one step: where a coarse map of upper bounds of the coverage and the height profile's bound "
        "say a cell of the map holds no cloud along the ray, the march jumps to the cell's boundary (off: long "
        "steps through all of it).", kind="define", requires={"skip_empty": (True,)}),
+    _p("ground_cull", "bool", True, "march",
+       "Rays into the ground: the clouds pass leaves out the cells of its target (8x8 texels) whose rays all meet "
+       "the ground before the layer, which march nothing, and clears them to what the march writes there, so the "
+       "image stays as it was (off: every texel runs the march).", kind="host"),
     _p("height_bound", "bool", True, "march",
        "Bounded height: the march ends where the ray leaves the heights at which the profile's bound (the largest "
        "coverage, the height gradients, the least detail) can exceed skip_density, rather than at the layer's top: "
@@ -395,6 +399,10 @@ PARAMS: tuple[Param, ...] = (
     _p("empty_step_factor", "float", 2.0, "march",
        "Length of a step through empty space, in primary steps (1: no long steps).", 1.0, 8.0,
        requires={"skip_empty": (True,)}),
+    _p("nearest_probe", "bool", True, "march",
+       "A long step through empty space probes for cloud with the base noise's nearest texel rather than eight "
+       "filtered, where a software rasteriser pays for each texel it reads (off: filtered, as every other sample).",
+       kind="define", requires={"skip_empty": (True,)}),
     _p("step_growth", "float", 0.03, "march",
        "Variable step size: a step is at least this fraction of its distance from the camera (0: every step is step_size).",
        0.0, 0.05),

@@ -47,10 +47,11 @@ def test_each_rung_turns_on_one_more_optimisation():
                  "lod"):
         assert last[name] == values[name]
     assert last["render_scale"] == "quarter"
+    assert not last["ground_cull"]  # the talk's rungs march every texel, as the reference does
     # The rungs past the talk's at full resolution again, without the upscaling; the last has everything.
     optimised = rungs[RUNG_INDEX["light-volume"]][1]
     assert optimised["render_scale"] == "full" and not optimised["temporal_upscale"]
-    assert optimised["space_skipping"] and optimised["light_volume"]
+    assert optimised["space_skipping"] and optimised["ground_cull"] and optimised["light_volume"]
     upscaled = rungs[-1][1]
     assert upscaled["render_scale"] == "quarter" and upscaled["temporal_upscale"]
     assert upscaled["space_skipping"] and upscaled["light_volume"] and upscaled["lod"]

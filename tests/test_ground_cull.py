@@ -89,6 +89,7 @@ def test_the_target_is_cleared_to_the_march_of_a_ray_into_the_ground():
     {"camera_position": (-2500.0, 2500.0, 0.0)},   # inside the layer (1500-4000 m)
     {"camera_position": (-2500.0, 6000.0, 0.0)},   # above it, looking down onto its top
     {"view": "density"},                          # a view whose empty ray writes no transmittance of 1
+    {"ground_cull": False},                       # the switch (the bench's reference and the talk's rungs)
 ])
 def test_no_cell_is_left_out_where_rays_into_the_ground_can_meet_the_layer(changes):
     values = fast_values(**{**LEVEL, **changes})
@@ -107,5 +108,5 @@ def test_the_cell_size_is_the_shaders():
     assert p.extra_defines(values)["CLOUD_CELL"] == frame_module.CLOUD_CELL
     assert p.geometry((61, 37))[1] == (-(-61 // frame_module.CLOUD_CELL)) * (-(-37 // frame_module.CLOUD_CELL))
     assert frame_module.CloudsPass.ground_cull(values)
-    for changes in ({"view": "coverage"}, {"view": "transmittance"}, {"temporal_upscale": True}):
+    for changes in ({"view": "coverage"}, {"view": "transmittance"}, {"temporal_upscale": True}, {"ground_cull": False}):
         assert not frame_module.CloudsPass.ground_cull(schema.override(values, changes, "test")), changes

@@ -51,7 +51,8 @@ def probe_march(expression, model, includes=("render/march.glsl",), values=None,
     model_values, noise, (dmin, dmean) = model
     uniforms = {**schema.uniforms(values or model_values), "u_time": 0.0, "u_detailMinimum": dmin,
                 "u_detailMean": dmean}
-    textures = {"u_baseNoise": noise.base, "u_detailNoise": noise.detail, "u_weatherMap": noise.weather}
+    textures = {"u_baseNoise": noise.base, "u_baseNoiseNearest": noise.base_nearest, "u_detailNoise": noise.detail,
+                "u_weatherMap": noise.weather}
     # The one count the light march takes as a define (the switches stay off: the plain model).
     defines = {"LIGHT_DETAIL_STEPS": int((values or model_values)["light_detail_steps"])}
     try:
@@ -100,6 +101,46 @@ def test_the_cheap_density_bounds_the_full_density(model):
     bound = probe_march("densityBound(baseDensity(vec3(x, y, z), dimensionalProfile(vec3(x, y, z))))", model, **pts)
     assert np.all(bound >= full - 1e-6)
     assert np.mean(bound > 0) < 0.9  # and it is not trivially 1: it does rule space out
+
+
+@pytest.mark.parametrize("level, read", [(0.0, 0), (0.3, 0), (0.8, 1), (1.2, 1), (1.7, 2), (2.4, 2)])
+def test_the_nearest_probe_reads_the_texel_the_filter_centres_on(model, level, read):
+    """A long step's probe (NEAREST_PROBE: baseShapeNearest) reads one texel of the level that the
+    filtered fetch at mip level `level` reads (the nearest: LINEAR_MIPMAP_NEAREST). At that level's texel
+    centres, where the filter weighs that texel alone, the two agree (measured: exactly); at points a third
+    of a texel off the centres, the probe still reads the centre's texel. Planted: the sampler's levels
+    blended (NEAREST_MIPMAP_LINEAR), 0.02 to 0.05 apart; its texels filtered (LINEAR), up to 0.065."""
+    values = model[0]
+    side = int(values["base_noise_size"]) >> read
+    rng = np.random.default_rng(11)
+    cells = rng.integers(0, side, size=(600, 3))
+    centres = (cells + 0.5) / side * float(values["base_scale"])
+    pts = dict(x=centres[:, 0], y=centres[:, 1], z=centres[:, 2])
+    at = "vec3(x, y, z) + windOffset()"
+    filtered = probe_march(f"baseShape({at}, {float(read)})", model, **pts)
+    nearest = probe_march(f"baseShapeNearest({at}, {level})", model, **pts)
+    assert np.ptp(filtered) > 0.2  # the texels differ: a wrong texel shows
+    np.testing.assert_allclose(nearest, filtered, atol=1e-6, rtol=0)
+    off = centres + rng.uniform(-1.0, 1.0, size=centres.shape) * float(values["base_scale"]) / side / 3.0
+    shifted = probe_march(f"baseShapeNearest(vec3(x, y, z) + windOffset(), {level})", model,
+                          x=off[:, 0], y=off[:, 1], z=off[:, 2])
+    np.testing.assert_allclose(shifted, filtered, atol=1e-6, rtol=0)
+
+
+def test_the_nearest_probe_reads_each_pixels_own_level(model):
+    """Neighbouring pixels probing at different levels each read their own level. Measured: exactly, as at
+    one level for all; through texelFetch, whose level llvmpipe takes from the first pixel of each 2x2 quad,
+    59 % of the pixels read another level's texel (up to 0.40 apart)."""
+    rng = np.random.default_rng(3)
+    n = 4096
+    pts = {k: rng.uniform(0.0, float(model[0]["base_scale"]), n) for k in ("x", "y", "z")}
+    levels = rng.choice([0.0, 1.0, 2.0], n)
+    mixed = probe_march("baseShapeNearest(vec3(x, y, z), level)", model, level=levels, **pts)
+    alone = np.zeros(n)
+    for level in (0.0, 1.0, 2.0):
+        at = levels == level
+        alone[at] = probe_march(f"baseShapeNearest(vec3(x, y, z), {level})", model, **pts)[at]
+    np.testing.assert_array_equal(mixed, alone)
 
 
 SUN = "normalize(vec3(0.3, 0.8, -0.52))"

@@ -80,7 +80,7 @@ def test_the_volume_reaches_every_sample_and_its_centre_follows_the_camera_by_wh
 def test_the_frame_with_the_volume_matches_the_frame_without_it():
     from playground.bench import rmse
 
-    view = dict(step_growth=0.03)  # the steps the bound was measured at
+    view = dict(step_growth=0.03, nearest_probe=False)  # the steps and the probe the bound was measured at
     marched = render(fast_values(light_volume=False, **view), (64, 36))
     volume = render(fast_values(light_volume=True, **view), (64, 36))
     assert rmse(volume, marched) < 0.0047

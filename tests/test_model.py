@@ -183,8 +183,9 @@ def _requirements(p: schema.Param) -> dict:
 
 #: Parameters the image does not show: the live window's frame budget, which renders ignore
 #: (tests/test_interactive.py checks it), and
-#: the bounded height, which leaves out only steps that find no cloud (tests/test_height_bound.py).
-_IMAGE_UNCHANGED = ("target_frame_ms", "height_bound")
+#: the bounded height, which leaves out only steps that find no cloud (tests/test_height_bound.py), and the
+#: ground cull, which leaves out only rays that meet no layer (tests/test_ground_cull.py).
+_IMAGE_UNCHANGED = ("target_frame_ms", "height_bound", "ground_cull")
 
 
 @pytest.mark.parametrize("param", [p for p in schema.PARAMS if p.name != "view" and p.name not in _IMAGE_UNCHANGED],

@@ -21,6 +21,7 @@
 #include "detail.glsl"
 
 uniform sampler3D u_baseNoise;
+uniform sampler3D u_baseNoiseNearest;  // the same, its nearest texel at the nearest level
 
 // The dimensional profile at height fraction h from the weather map's texel (one fetch for both maps).
 // The simulated weather's B channel is the local cloud top, a fraction of the layer: the profile is
@@ -43,15 +44,27 @@ float dimensionalProfile(vec3 p) {
     return dimensionalProfile(p, layerFraction(p));
 }
 
-// The base shape at mip level `level` of the base volume (0: full resolution).
-float baseShape(vec3 p, float level) {
-    vec4 n = textureLod(u_baseNoise, (p - windOffset()) * u_baseScaleInverse, level);
+// The base shape from a texel (or a filtered fetch) n of the base volume: Perlin-Worley (r) dilated by
+// its Worley FBM octaves (gba).
+float baseShapeOf(vec4 n) {
     float worleyFbm = dot(n.gba, vec3(0.625, 0.25, 0.125));
     return saturate(remap(n.r, worleyFbm - 1.0, 1.0, 0.0, 1.0));
 }
 
+// The base shape at mip level `level` of the base volume (0: full resolution).
+float baseShape(vec3 p, float level) {
+    return baseShapeOf(textureLod(u_baseNoise, (p - windOffset()) * u_baseScaleInverse, level));
+}
+
 float baseShape(vec3 p) {
     return baseShape(p, 0.0);
+}
+
+// baseShape from the one texel of the base volume nearest p, at the level that mip level `level` reads
+// (the nearest), unfiltered: a long step's probe for cloud (render/clouds.frag, NEAREST_PROBE), where a
+// software rasteriser pays for each of the eight texels a filtered fetch reads.
+float baseShapeNearest(vec3 p, float level) {
+    return baseShapeOf(textureLod(u_baseNoiseNearest, (p - windOffset()) * u_baseScaleInverse, level));
 }
 
 float detailErosion(vec3 p) {

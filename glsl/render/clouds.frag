@@ -71,6 +71,18 @@ vec2 cheapDensity(vec3 p, NoiseLod lod) {
 #endif
 }
 
+// The long steps' probe for cloud: cheapDensity's bound (y), with NEAREST_PROBE from the base volume's
+// nearest texel rather than eight filtered (model/density.glsl's baseShapeNearest): the light-volume rung's
+// frame at 640x360 87.7 -> 83.9 ms (medians of 12, one process), 42.26 -> 42.06 dB against the reference.
+float probeBound(vec3 p, NoiseLod lod) {
+#if NEAREST_PROBE && VIEW != VIEW_PROFILE
+    float h = layerFraction(p);
+    return densityBound(erodeByProfile(baseShapeNearest(p, lod.base), dimensionalProfile(p, h)), h);
+#else
+    return cheapDensity(p, lod).y;
+#endif
+}
+
 // The full density from the cheap part (where its bound is above 0).
 float fullDensity(vec3 p, vec2 cheap, NoiseLod lod) {
 #if VIEW == VIEW_PROFILE
@@ -266,7 +278,7 @@ void main() {
                             float ts = t + along * dtLong;
                             // Judged at the primary steps' level of detail, which the steps after finding
                             // cloud read.
-                            bound = cheapDensity(ro + rd * ts, noiseLod(ts, lodAt)).y;
+                            bound = probeBound(ro + rd * ts, noiseLod(ts, lodAt));
                             bool found = bound > u_skipDensity;
                             t = found ? max(t, ts - (1.0 + along) * stepLength(ts)) : t + dtLong;
                             longSteps = !found && steps < budget && t < segment.y;
