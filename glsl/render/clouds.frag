@@ -252,21 +252,23 @@ void main() {
     // pixels have more than eight.
     LitSamples lit;
     bool resume = false;
+  #if SPACE_SKIPPING
+    // Cells whose bound is at most u_skipDensity along the ray are crossed in one step, once a ray, where
+    // it starts (render/space_skipping.glsl). Not at every long step: llvmpipe runs the walk's `if` for its
+    // whole group of pixels at every step whenever one pixel of the group needs it, and the walk cost more
+    // than the steps it saved. Nor at every span: its loop runs once for a group at each, and after a
+    // cloud the cells around seldom hold none (the light-volume rung at 640x360: 87.0 -> 84.2 ms, the
+    // same 42.06 dB against the reference).
+    vec2 walk = walkEmptyCells(ro, rd, t, segment.y);
+    steps += (walk.x - t) / u_stepSize;
+    t = walk.x;
+    spans = steps < budget && t < segment.y;
+  #endif
     do {
         lit.count = 0;
         do {
             if (spans) {
                 if (!resume) {
-  #if SPACE_SKIPPING
-                    // Cells whose bound is at most u_skipDensity along the ray are crossed in one step,
-                    // once a span: where the ray starts and where it leaves cloud
-                    // (render/space_skipping.glsl). Not at every long step: llvmpipe runs the walk's `if`
-                    // for its whole group of pixels at every step whenever one pixel of the group needs
-                    // it, and the walk cost more than the steps it saved.
-                    vec2 walk = walkEmptyCells(ro, rd, t, segment.y);
-                    steps += (walk.x - t) / u_stepSize;
-                    t = walk.x;
-  #endif
                     // Long steps through empty space, on the cheap density, until a sample finds
                     // cloud; then the step back: the primary steps start one step before that sample.
                     bound = 0.0;
