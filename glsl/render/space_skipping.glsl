@@ -8,7 +8,7 @@
 
 #include "../model/density_bound.glsl"
 
-// Most cells one walk crosses (the next walk goes on from where it stopped).
+// Most cells the walk crosses (the long steps go on from where it stopped).
 const int CELLS_PER_WALK = 8;
 
 // Walks the majorant's cells along the ray (ro, rd) from t (a 2-D DDA over the map) while the bound
