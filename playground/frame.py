@@ -96,7 +96,8 @@ class CloudsPass(Pass):
 
     def geometry(self, size: tuple[int, int]) -> tuple[int, int]:
         # A point a cell: squares, which a tiling rasteriser shades block by block, where two triangles
-        # a cell shaded the blocks on their shared edge twice (the clouds pass 20 % slower).
+        # a cell shaded the blocks on their shared edge twice (8x8 cells of triangles: the clouds pass
+        # slower than with no cell left out, 152.5 against 139.0 ms).
         return moderngl.POINTS, (-(-size[0] // CLOUD_CELL)) * (-(-size[1] // CLOUD_CELL))
 
     def execute(self, renderer, frame: Frame, program: moderngl.Program, uniforms: Mapping[str, Any],

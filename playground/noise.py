@@ -160,7 +160,7 @@ class NoiseTextures:
     #: probe (NEAREST_PROBE, render/clouds.frag). textureLod, not texelFetch: llvmpipe takes a texelFetch's
     #: level from the first pixel of each 2x2 quad, so that a fetch read the wrong texels where a quad's
     #: levels differed (59 % of them, with levels 0-2 at random).
-    base_nearest: moderngl.Sampler | None = None
+    base_nearest: moderngl.Sampler
 
     @classmethod
     def create(cls, ctx: moderngl.Context, values: Mapping[str, object]) -> "NoiseTextures":
@@ -197,5 +197,4 @@ class NoiseTextures:
     def release(self) -> None:
         for tex in (self.base, self.detail, self.weather, self.curl):
             tex.release()
-        if self.base_nearest is not None:
-            self.base_nearest.release()
+        self.base_nearest.release()

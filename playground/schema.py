@@ -370,7 +370,7 @@ PARAMS: tuple[Param, ...] = (
        "say a cell of the map holds no cloud along the ray, the march jumps to the cell's boundary (off: long "
        "steps through all of it).", kind="define", requires={"skip_empty": (True,)}),
     _p("ground_cull", "bool", True, "march",
-       "Rays into the ground: the clouds pass leaves out the cells of its target (8x8 texels) whose rays all meet "
+       "Rays into the ground: the clouds pass leaves out the cells of its target whose rays all meet "
        "the ground before the layer, which march nothing, and clears them to what the march writes there, so the "
        "image stays as it was (off: every texel runs the march).", kind="host"),
     _p("height_bound", "bool", True, "march",

@@ -1,12 +1,12 @@
 #version 330 core
-// The clouds pass's geometry: its target in cells of CLOUD_CELL x CLOUD_CELL texels, two triangles each
-// (6 CLOUD_CELLS vertices; playground/frame.py's CloudsPass draws them). With GROUND_CULL a cell is left
-// out, its six vertices at one point off the target, where the rays through its corners, widened by a
-// texel for the pixel jitter, all meet the ground before the layer (model/layer.glsl's meetsGroundFirst;
-// the rays through the cell lie between its corners' in a cap that holds them all). The ray march would
-// find nothing there: the pass clears its target to what it writes for such a ray first. A software
-// rasteriser (llvmpipe) runs every loop of the march once for a group of pixels whose rays meet no layer,
-// and its early tests skip no fragment of a full-screen triangle.
+// The clouds pass's geometry: its target in cells of CLOUD_CELL x CLOUD_CELL texels, a point of that size
+// each (playground/frame.py's CloudsPass draws one vertex a cell). With GROUND_CULL a cell is left out, its
+// point moved off the target, where the rays through its corners, widened by a texel for the pixel jitter,
+// all meet the ground before the layer (model/layer.glsl's meetsGroundFirst; the rays through the cell lie
+// between its corners' in a cap that holds them all). The ray march would find nothing there: the pass
+// clears its target to what it writes for such a ray first. A software rasteriser (llvmpipe) runs every
+// loop of the march once for a group of pixels whose rays meet no layer, and its early tests skip no
+// fragment of a full-screen triangle.
 
 #include "params.glsl"
 #include "camera.glsl"
