@@ -3,7 +3,7 @@
 The background pass (render/background.frag) is cached: a still view evaluates the sky, the ground and the
 air to it once, and the present pass fetches it. This script times, per frame, the present pass and the
 background pass (when it runs) of this tree against the present pass of a baseline tree (another revision's
-``playground/frame.py`` and ``glsl/``, e.g. ``git archive main | tar -x -C /tmp/main``), each draw between
+``playground/render/frame.py`` and ``glsl/``, e.g. ``git archive main | tar -x -C /tmp/main``), each draw between
 two glFinish calls, two renderers interleaved frame by frame (their order swapped each round), so that
 other work on the machine slows both alike. At a still view (the window's frames, camera fixed) and with the
 camera moving (a pan of 20 m a frame), for render_scale full and quarter and temporal upscaling, at
@@ -25,7 +25,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # this tree's package, not an installed one
 from playground import presets, schema  # noqa: E402
-from playground.pipeline import Renderer  # noqa: E402
+from playground.render.renderer import Renderer  # noqa: E402
 from playground.probe import context  # noqa: E402
 
 SIZES = ((640, 360), (1280, 720))

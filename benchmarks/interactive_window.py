@@ -5,7 +5,7 @@
 Opens the window (no vsync, animation paused) on the default preset and turns the
 camera by ``--degrees`` per frame, as a drag does: first ``--off-frames`` frames
 with the frame budget off (every frame at full quality, what the window did
-before :mod:`playground.interactive`), then ``--seconds`` with it on, its first
+before :mod:`playground.window.budget`), then ``--seconds`` with it on, its first
 ``--warmup`` seconds left out (the first frame of each level compiles its
 programs). Then it stops moving and steps until the panel says "full quality"
 (the values' own render scale, the temporal window full). Both runs share the
@@ -58,7 +58,7 @@ def settle(app, limit_s: float = 30.0) -> float:
 
 
 def main() -> None:
-    from playground.window import App
+    from playground.window.app import App
 
     with App(size=ARGS.size, playing=False, vsync=False) as app:
         for _ in range(3):  # the programs of the full-quality frame

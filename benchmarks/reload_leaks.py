@@ -18,9 +18,10 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from playground import GLSL_ROOT, schema
-from playground.gl import live_objects
-from playground.pipeline import Renderer
+from playground import GLSL_ROOT
+from playground import schema
+from playground.gpu.context import live_objects
+from playground.render.renderer import Renderer
 from playground.probe import context
 
 SMALL = {"base_noise_size": 32, "detail_noise_size": 16, "weather_size": 64}

@@ -18,8 +18,9 @@ import itertools
 import pytest
 
 from playground import presets, schema
-from playground.gl import create_context
-from playground.pipeline import RENDER_SCALES, Renderer
+from playground.gpu.context import create_context
+from playground.render.renderer import Renderer
+from playground.schema import RENDER_SCALES
 
 SIZE = (640, 360)
 

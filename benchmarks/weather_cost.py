@@ -16,7 +16,7 @@ import sys
 import time
 
 from playground import presets, schema
-from playground.pipeline import Renderer
+from playground.render.renderer import Renderer
 from playground.probe import context
 
 

@@ -2,7 +2,7 @@
 
 The package compiles the GLSL library in ``glsl/`` through moderngl, drives it
 from one parameter schema (:mod:`playground.schema`) and renders it through one
-frame pipeline (:mod:`playground.pipeline`) that serves the window, the
+frame pipeline (:mod:`playground.render.renderer`) that serves the window, the
 headless renderer, the benchmark and the tests.
 """
 

@@ -3,7 +3,7 @@
 ``playground``               the live window where there is a display; a headless render where there is none
 ``playground run``           the live window (GLFW + Dear ImGui)
 ``playground render``        one frame, headless, to a PNG; with ``--frames``, an animation
-                             (numbered PNGs, PNGs on standard output, or a video: playground/sequence.py)
+                             (numbered PNGs, PNGs on standard output, or a video: playground/render/sequence.py)
 ``playground tour``          the guided tour of the technique in the window; ``--render DIR`` writes its pictures
 ``playground bench``         the optimisation ladder, timed
 ``playground figures``       the talk's figures as PNG (the optional extra ``figures``)
@@ -11,7 +11,7 @@
 ``playground fit``           the octaves' a, b, c fitted to the truth; writes a preset
 ``playground presets``       the presets, one line each
 ``playground params``        every parameter of the schema
-``playground shader --expand FILE``  a shader with its includes expanded
+``playground shader --expand FILE``  the source the driver compiles for a shader: includes, params.glsl, defines
 
 Bad input is refused with one line naming the key, value or file, and exit code 2.
 """
@@ -26,12 +26,13 @@ import time
 import traceback
 from pathlib import Path
 
-from . import GLSL_ROOT, presets, schema
+from . import GLSL_ROOT
+from . import presets, schema
 from .errors import PlaygroundError
 from .files import remove_stale_temporaries
-from .options import (DEFAULT_SIZE, SPP_RANGE, TIME_RANGE, TIMEOUT_RANGE, parse_count, parse_seconds as _seconds,
-                      parse_size as _size, values_from_args)
-from .still import render_radiance, render_still, save_npy
+from .options import DEFAULT_SIZE, SPP_RANGE, TIME_RANGE, TIMEOUT_RANGE, parse_count, parse_seconds as _seconds, parse_size as _size, values_from_args
+from .render.still import render_radiance, render_still
+from .files import save_npy
 
 def _add_truth_cache(p: argparse.ArgumentParser) -> None:
     """--truth-cache, of every command that traces the truth (compare.truth_cache_dir reads it)."""
@@ -47,7 +48,7 @@ def _add_scene_options(p: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from .figures import DEFAULT_BENCH, DEFAULT_OUT, NAMES
+    from .teach.figures import DEFAULT_BENCH, DEFAULT_OUT, NAMES
 
     parser = argparse.ArgumentParser(prog="playground", description="Real-time volumetric cloud shaders: render, tweak and test.")
     sub = parser.add_subparsers(dest="command")
@@ -138,17 +139,22 @@ def build_parser() -> argparse.ArgumentParser:
     params.add_argument("--markdown", action="store_true", help="as a Markdown table")
 
     shader = sub.add_parser("shader", help="inspect a shader")
-    shader.add_argument("--expand", metavar="FILE", required=True, help="print FILE with its includes expanded")
+    shader.add_argument("--expand", metavar="FILE", required=True,
+                        help="print the source the driver compiles for FILE (render/clouds.frag or glsl/render/clouds.frag): "
+                             "its includes, params.glsl and its pass's defines")
+    shader.add_argument("--pass", dest="pass_name", metavar="NAME",
+                        help="the pass whose defines to take (default: the pass that compiles FILE)")
     shader.add_argument("--preset", metavar="NAME|FILE", help="take the defines from this preset")
     return parser
 
 
 def cmd_render(args) -> int:
-    from .gl import headless_context
-    from .pipeline import Renderer, save_png
-    from .truth import traces
+    from .gpu.context import headless_context
+    from .render.renderer import Renderer
+    from .files import save_png
+    from .render.path_tracer import traces
 
-    from .sequence import needs_frames, render_sequence
+    from .render.sequence import needs_frames, render_sequence
 
     if args.frames is not None:
         return render_sequence(args)
@@ -191,17 +197,14 @@ def cmd_params(args) -> int:
 
 
 def cmd_shader(args) -> int:
-    from .pipeline import params_glsl
-    from .shaders import expand
+    from .render.sources import driver_source
 
-    path = Path(args.expand)
-    if not path.is_file():
-        candidate = GLSL_ROOT / args.expand
-        if not candidate.is_file():
-            raise PlaygroundError(f"--expand {args.expand}: no such shader file")
-        path = candidate
     values = presets.values_for(args.preset)
-    sys.stdout.write(expand(path, virtual={"params.glsl": params_glsl()}, defines=schema.defines(values)).text)
+    expanded, p = driver_source(args.expand, values, args.pass_name)
+    sys.stdout.write(expanded.text)
+    if p is None and args.pass_name is None:
+        print(f"playground: {args.expand} is a stage of no pass of the frame: expanded with no defines",
+              file=sys.stderr)
     return 0
 
 
@@ -212,13 +215,13 @@ def has_display() -> bool:
 def cmd_run(args) -> int:
     if not has_display():
         raise PlaygroundError("no display to open a window on (DISPLAY is not set); use 'playground render' to render headless to a PNG")
-    from .window import run_window
+    from .window.app import run_window
 
     return run_window(preset=args.preset, size=_size(args.size))
 
 
 def cmd_tour(args) -> int:
-    from . import tour
+    from .teach import tour
 
     chapters = tour.load(args.path or tour.DEFAULT_TOUR)  # every chapter checked before a window or a file
     if args.render:
@@ -229,31 +232,31 @@ def cmd_tour(args) -> int:
     if not has_display():
         raise PlaygroundError("no display to open the tour's window on (DISPLAY is not set); "
                               "'playground tour --render DIR' writes its pictures headless")
-    from .window import run_window
+    from .window.app import run_window
 
     return run_window(size=_size(args.size or "1280x720"), tour=chapters)
 
 
 def cmd_compare(args) -> int:
-    from .compare import run_compare
+    from .truth.compare import run_compare
 
     return run_compare(args)
 
 
 def cmd_fit(args) -> int:
-    from .fit import run_fit
+    from .truth.fit import run_fit
 
     return run_fit(args)
 
 
 def cmd_bench(args) -> int:
-    from .bench import run_bench
+    from .bench.ladder import run_bench
 
     return run_bench(args)
 
 
 def cmd_figures(args) -> int:
-    from . import figures
+    from .teach import figures
 
     figures.require_libraries()
     opts = figures.options(bench=Path(args.bench), quick=args.quick)

@@ -1,4 +1,7 @@
-"""Atomic file writes: a temporary file beside the target, then a rename over it.
+"""Files: atomic writes, the outputs (PNG images, .npy arrays) written through them, and paths as
+messages show them.
+
+An atomic write is a temporary file beside the target, then a rename over it.
 
 A crash or a full disk half-way leaves the old file as it was. A process killed
 before its rename leaves its temporary (``.NAME.XXXXXXXX.tmp``) behind;
@@ -8,12 +11,15 @@ save can still be writing them.
 
 from __future__ import annotations
 
+import io
 import os
 import re
 import stat
 import tempfile
 import time
 from pathlib import Path
+
+import numpy as np
 
 from .errors import PlaygroundError
 
@@ -104,3 +110,43 @@ def remove_stale_temporaries(folder: str | Path, max_age_s: float = 60.0) -> lis
             continue
         removed.append(Path(entry.path))
     return removed
+
+
+def display_path(path: Path | str) -> str:
+    """A path as a message shows it: relative to the working directory when inside it."""
+    text = str(path)
+    if text.startswith("<"):
+        return text
+    try:
+        return os.path.relpath(path)
+    except ValueError:
+        return text
+
+
+# -- the outputs: PNG images and .npy arrays, written atomically --------------------------------------
+
+def png_bytes(image: np.ndarray) -> bytes:
+    """An (h, w, 3) uint8 image encoded as one PNG file's bytes."""
+    from PIL import Image
+
+    buffer = io.BytesIO()
+    Image.fromarray(image).save(buffer, format="PNG")
+    return buffer.getvalue()
+
+
+def save_png(image: np.ndarray, path: str | Path) -> Path:
+    """Write an image as PNG atomically, creating missing folders."""
+    path = Path(path)
+    if path.suffix.lower() != ".png":
+        raise PlaygroundError(f"--out {path}: the output must be a .png file")
+    return atomic_write(path, png_bytes(image), what=f"--out {path}")
+
+
+def save_npy(array: np.ndarray, path: str | Path) -> Path:
+    """Write an array as .npy atomically, creating missing folders."""
+    path = Path(path)
+    if path.suffix.lower() != ".npy":
+        raise PlaygroundError(f"--out {path}: expected a .npy file")
+    buffer = io.BytesIO()
+    np.save(buffer, array)
+    return atomic_write(path, buffer.getvalue(), what=f"--out {path}")

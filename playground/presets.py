@@ -28,10 +28,11 @@ except ModuleNotFoundError:  # Python 3.10
 
 import tomli_w
 
-from . import PRESETS_ROOT, schema
+from . import PRESETS_ROOT
+from . import schema
 from .errors import PlaygroundError
 from .files import atomic_write
-from .shaders import display_path
+from .files import display_path
 
 DEFAULT_PRESET = "cumulus"
 #: the largest preset file read (a preset is a few hundred bytes)
@@ -74,7 +75,7 @@ def resolve(ref: str | Path) -> Path:
 def read_table(path: Path, what: str = "preset", holds: str = "a description and a [params] table") -> dict[str, Any]:
     """A TOML file's top-level table, with its size, encoding and syntax checked.
 
-    Shared by presets and the tour's chapters (:mod:`playground.tour`): each refusal
+    Shared by presets and the tour's chapters (:mod:`playground.teach.tour`): each refusal
     names the file, and the parser's line where there is one. An empty file is
     refused, since it would silently reset every value to its default.
     """
@@ -134,9 +135,9 @@ def values_for(ref: str | Path | None, *, strict: bool = True) -> dict[str, Any]
 
 
 def paint_layer(ref: str | Path | None, size: int | None = None):
-    """The preset's painted layer (``NAME.paint.png`` beside it, :mod:`playground.paint`), None if it has none.
+    """The preset's painted layer (``NAME.paint.png`` beside it, :mod:`playground.world.paint`), None if it has none.
     A broken PNG is refused with one line naming it."""
-    from . import paint
+    from .world import paint
 
     path = paint.path_for(resolve(ref if ref is not None else DEFAULT_PRESET))
     return paint.load(path, size) if path.is_file() else None
@@ -155,7 +156,7 @@ def changed(values: Mapping[str, Any]) -> dict[str, Any]:
 def save(path: str | Path, values: Mapping[str, Any], description: str = "", *, overwrite: bool = False,
          paint=None) -> Path:
     """Write a preset of the values that differ from the defaults, atomically, and its painted layer
-    ``paint`` (an array of :mod:`playground.paint`) beside it as ``NAME.paint.png`` when given.
+    ``paint`` (an array of :mod:`playground.world.paint`) beside it as ``NAME.paint.png`` when given.
 
     Raises :class:`PlaygroundError` if ``path`` exists and ``overwrite`` is False,
     or if it cannot be written; the old file is then untouched.
@@ -167,7 +168,7 @@ def save(path: str | Path, values: Mapping[str, Any], description: str = "", *, 
         raise PlaygroundError(f"{display_path(path)}: already exists; not overwritten")
     text = tomli_w.dumps({"description": description, "params": changed(values)})
     if paint is not None:
-        from . import paint as painted
+        from .world import paint as painted
 
         painted.save(paint, painted.path_for(path))
     atomic_write(path, text.encode(), what=display_path(path))

@@ -24,16 +24,12 @@ from typing import Any, Iterable, Mapping
 import moderngl
 import numpy as np
 
-from . import GLSL_ROOT
+from . import GLSL_ROOT, schema
 from .errors import PlaygroundError
-from .gl import unbind
-from .shaders import compile_program
+from .gpu.context import unbind
+from .gpu.programs import compile_program
 
 
-def params_glsl() -> str:
-    from .pipeline import params_glsl as generated
-
-    return generated()
 
 _WIDTH = 1024  # pixels per row of the probe framebuffer
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -44,7 +40,7 @@ def context() -> moderngl.Context:
     """The shared headless context the probes use (EGL), made on first use and made current."""
     global _context
     if _context is None:
-        from .gl import create_context
+        from .gpu.context import create_context
 
         _context = create_context("egl")
     # Current again each time: a context made or released since (a CLI render in the same process,
@@ -107,7 +103,7 @@ def evaluate(
         (e.g. ``schema.uniforms(values)``); names the program lacks are skipped.
     textures : textures for sampler uniforms, by GLSL name.
     defines : ``#define`` values (e.g. ``schema.defines(values)``, or the third item
-        of :meth:`playground.pipeline.Renderer.bindings`).
+        of :meth:`playground.render.renderer.Renderer.bindings`).
     **inputs : scalars (bound as uniforms) or 1-D arrays of one common length n
         (read per pixel). With no array input, n is 1.
 
@@ -142,7 +138,7 @@ def evaluate(
         frag.write_text(_source(expression, includes, arrays, scalars))
         program, _ = compile_program(ctx, GLSL_ROOT / "common/fullscreen.vert", frag,
                                      roots=[Path(d) for d in include_dirs],
-                                     virtual={"params.glsl": params_glsl()}, defines=defines)
+                                     virtual={"params.glsl": schema.params_glsl()}, defines=defines)
 
     input_textures, objects = [], []
     try:

@@ -9,7 +9,7 @@ Installed with the package, it gives every pytest run:
     before any ``include_dirs=`` given: ``glsl_eval("softStep(x, 0.5)", includes=["softstep.glsl"], x=xs)``;
 ``playground_render``
     a frame of the frame pipeline (:func:`playground.testing.render_image`) through one
-    :class:`~playground.pipeline.Renderer` of the session, whose shader roots are the include dirs;
+    :class:`~playground.render.renderer.Renderer` of the session, whose shader roots are the include dirs;
 ``assert_image_close``, ``assert_finite``
     :mod:`playground.testing`'s assertions, bound to the test's ``goldens/`` folder;
 ``--update-goldens``
@@ -117,7 +117,7 @@ def glsl_eval(playground_context, playground_include_dirs) -> Callable[..., np.n
 
 @pytest.fixture(scope="session")
 def _playground_renderer(playground_context, playground_include_dirs) -> Iterator:
-    from .pipeline import Renderer
+    from .render.renderer import Renderer
 
     renderer = Renderer(playground_context, roots=tuple(playground_include_dirs))
     yield renderer

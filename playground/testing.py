@@ -125,7 +125,7 @@ def _read_png(path: Path) -> np.ndarray:
 
 
 def _write_png(path: Path, image: np.ndarray) -> Path:
-    from .pipeline import save_png
+    from .files import save_png
 
     return save_png(image, path)
 
@@ -197,12 +197,12 @@ def _remove(*paths: Path) -> None:
 
 def render_image(renderer, preset: str | Path | None = None, *, size: tuple[int, int] = (32, 32),
                  values=None, time: float = 0.0, converged: bool = False, target: str | None = None) -> np.ndarray:
-    """One frame of the frame pipeline through ``renderer`` (a :class:`playground.pipeline.Renderer`).
+    """One frame of the frame pipeline through ``renderer`` (a :class:`playground.render.renderer.Renderer`).
 
     ``preset``: a preset name or .toml file (the default preset when None); ``values``: parameter
     values over it, checked against the schema. ``converged``: the whole temporal window rather
     than its first frame. ``target``: None for the presented frame, (H, W, 3) uint8 sRGB; or a
-    float target of :meth:`~playground.pipeline.Renderer.read_float` (``"resolved"``: the clouds'
+    float target of :meth:`~playground.render.renderer.Renderer.read_float` (``"resolved"``: the clouds'
     in-scattered radiance and transmittance), (H, W, 4) float32. The history is reset first, so
     that a frame depends on its arguments alone, not on the frames rendered before it.
     """
@@ -213,7 +213,7 @@ def render_image(renderer, preset: str | Path | None = None, *, size: tuple[int,
     chosen = schema.override(presets.values_for(preset), dict(values or {}), "playground_render")
     renderer.reset_history()
     if converged:
-        from .still import render_still
+        from .render.still import render_still
 
         render_still(renderer, chosen, size, time=time)
     else:

@@ -13,7 +13,7 @@ from PIL import Image
 from playground import GLSL_ROOT
 from playground.cli import main
 
-from render_helpers import FAST
+from helpers.render import FAST
 
 FAST_SET = [f"{k}={v}" for k, v in FAST.items()]
 

@@ -1,10 +1,11 @@
 """examples/shader-tests run as a user runs it: the package pip-installed into a fresh virtual
 environment, pytest started in a copy of the example's own folder.
 
-The virtual environment sees the system's site-packages (moderngl, numpy, pytest: nothing of
-this project's is built there) and gets the package itself by ``pip install``, which builds
-it from a copy of this checkout. It needs what any ``pip install`` of the project needs: the
-build backend (setuptools, from the package index or pip's cache). 20 to 40 s in all.
+The virtual environment sees the site-packages of the interpreter that runs this suite (moderngl,
+numpy, pytest: nothing of this project's is built there), wherever that interpreter keeps them: the
+system's, a virtual environment's, or the user's (``pip install --user``); and it gets the package itself
+by ``pip install``, which builds it from a copy of this checkout. It needs what any ``pip install`` of the
+project needs: the build backend (setuptools, from the package index or pip's cache). 20 to 40 s in all.
 """
 
 from __future__ import annotations
@@ -12,9 +13,12 @@ from __future__ import annotations
 import os
 import re
 import shutil
+import site
 import subprocess
 import sys
+import sysconfig
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -75,14 +79,33 @@ def installed(tmp_path_factory) -> tuple:
         _copy(ROOT / name, project / name)
     venv = base / "venv"
     start = time.perf_counter()
-    made = _run([sys.executable, "-m", "venv", "--system-site-packages", "--without-pip", venv], base)
+    made = _run([sys.executable, "-m", "venv", "--without-pip", venv], base)
     assert made.returncode == 0, made.stderr
     python = venv / "bin" / "python"
-    # --without-pip: the system's pip (seen through the system site-packages) installs into the venv.
+    _see_this_interpreters_packages(venv)
+    # --without-pip: this interpreter's pip (seen through its site-packages) installs into the venv.
     pip = _run([python, "-m", "pip", "install", "--no-deps", "--disable-pip-version-check", "-q", project], base,
                timeout=300)
     assert pip.returncode == 0, pip.stdout + pip.stderr
     return python, time.perf_counter() - start
+
+
+def _site_folders() -> list[str]:
+    """The folders this interpreter imports installed packages from: its site-packages (a virtual
+    environment's, and the system's beneath it when it sees them) and the user's."""
+    folders = list(site.getsitepackages())
+    if site.ENABLE_USER_SITE:
+        folders.append(site.getusersitepackages())
+    return [f for f in dict.fromkeys(folders) if Path(f).is_dir()]
+
+
+def _see_this_interpreters_packages(venv: Path) -> None:
+    """A .pth file in the venv's site-packages that lists this interpreter's site folders. They come after
+    the venv's own, and as plain folders: their own .pth files (this checkout's editable install among
+    them) are not run, so the venv imports the package it installs, not this checkout."""
+    inner = Path(sysconfig.get_path("purelib", vars={"base": str(venv), "platbase": str(venv)}))
+    inner.mkdir(parents=True, exist_ok=True)
+    (inner / "outer-site-packages.pth").write_text("".join(f"{folder}\n" for folder in _site_folders()))
 
 
 @pytest.mark.venv
@@ -133,3 +156,13 @@ def test_the_committed_golden_is_the_example_function(tmp_path):
     golden = _png(EXAMPLE / "goldens" / "slab.png")
     assert golden.shape == (SIDE, SIDE, 3)
     assert np.abs(golden - _slab_picture(np.array([1.00, 0.85, 0.60]))).max() <= 1
+
+
+def test_a_wheel_carries_every_package_of_the_source_tree():
+    """pyproject.toml lists its packages by hand (the data folders glsl/, presets/, tours/ are mapped in):
+    every folder of playground/ with an __init__.py is among them, or an installed playground lacks it."""
+    import tomllib
+
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    found = {".".join(p.parent.relative_to(ROOT).parts) for p in (ROOT / "playground").rglob("__init__.py")}
+    assert found <= listed, sorted(found - listed)

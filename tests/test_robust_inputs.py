@@ -30,7 +30,7 @@ import time  # noqa: E402
 from playground import presets  # noqa: E402
 from playground.cli import main  # noqa: E402
 from playground.errors import PlaygroundError  # noqa: E402
-from playground.shaders import display_path  # noqa: E402
+from playground.files import display_path  # noqa: E402
 
 
 def refused_line(capsys, *argv) -> str:
@@ -157,7 +157,8 @@ def test_a_render_past_its_timeout_is_stopped_with_one_line(tmp_path):
 # -- a save killed before its rename ------------------------------------------------------------------
 
 def test_a_save_killed_before_its_rename_leaves_a_temporary_that_is_cleaned_up(tmp_path, monkeypatch, capsys):
-    from playground import ROOT, files
+    from playground import ROOT
+    from playground import files
 
     folder = tmp_path / "presets"
     folder.mkdir()

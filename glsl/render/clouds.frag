@@ -183,7 +183,7 @@ float sunOpticalDepth(vec3 p, vec3 sunDir, float rho, NoiseLod lod) {
 }
 
 // Most lit samples (density above 0) that the march keeps before it lights them (LitSamples). A define,
-// so that a test can make every stretch one sample long (tests/test_ladder.py).
+// so that a test can make every stretch one sample long (tests/render/test_ladder.py).
 #ifndef LIT_SAMPLES
 #define LIT_SAMPLES 8
 #endif

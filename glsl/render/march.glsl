@@ -10,7 +10,7 @@
 //   cheap density:   rho_max = saturate(remap(base, e * detail_min, 1, 0, 1)) * multiplier
 //                    (detail_min: the least detail at the sample's height, detailMinimumAt)
 //
-// The split gives exactly model/density.glsl's cloudDensity (tests/test_ladder.py
+// The split gives exactly model/density.glsl's cloudDensity (tests/render/test_ladder.py
 // pins that). remap(base, a, 1, 0, 1) falls as a rises, so with detail_min the
 // detail texture's least value (u_detailMinimum, from the host) the cheap density
 // is an upper bound of the full one: skipping samples whose cheap density is at

@@ -1,0 +1,1 @@
+"""The benchmarks the command line runs: the optimisation ladder."""

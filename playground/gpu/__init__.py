@@ -1,0 +1,1 @@
+"""The GL helpers: headless contexts, GLSL sources and programs, and the pass base."""

@@ -1,0 +1,1 @@
+"""The frame: the renderer, its passes, the textures they read, stills and sequences."""

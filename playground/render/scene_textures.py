@@ -1,0 +1,87 @@
+"""The textures a frame starts from that no pass draws: the baked noise volumes and weather map
+(:mod:`playground.render.noise`, rebaked when their parameters change), the jitter's blue noise, and the
+painted layer (:mod:`playground.world.paint`). The renderer publishes them under fixed names with a
+version each, so that a cached pass that reads one runs again when it changes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+import moderngl
+import numpy as np
+
+from . import bluenoise
+from .. import schema
+from .noise import NoiseTextures
+
+#: Side of the tiling blue-noise textures b1, b2, b3 the jitter reads (one texel per render pixel)
+BLUE_NOISE_SIZE = 64
+
+
+def _tiling(tex: moderngl.Texture) -> moderngl.Texture:
+    tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+    tex.repeat_x = tex.repeat_y = True
+    return tex
+
+
+@dataclass
+class SceneTextures:
+    ctx: moderngl.Context
+    noise: NoiseTextures | None = None
+    _noise_key: dict | None = None
+    _noise_version: int = 0
+    _blue_noise: moderngl.Texture | None = None
+    #: the painted layer: a (size, size, 4) uint8 array, None: nothing painted
+    paint: np.ndarray | None = None
+    _paint_texture: moderngl.Texture | None = None
+    _paint_version: int = 0
+
+    def prepare(self, values: Mapping[str, Any]) -> None:
+        """Bake the noise for ``values`` where its parameters changed, and the blue noise once."""
+        key = schema.bake_key(values)
+        if key != self._noise_key:
+            if self.noise is not None:
+                self.noise.release()
+            self.noise = NoiseTextures.create(self.ctx, values)
+            self._noise_key = key
+            self._noise_version += 1
+        if self._blue_noise is None:
+            b = bluenoise.blue_noise_textures(BLUE_NOISE_SIZE, 3)  # b1, b2, b3
+            self._blue_noise = _tiling(self.ctx.texture((BLUE_NOISE_SIZE, BLUE_NOISE_SIZE), 3,
+                                                        np.ascontiguousarray(np.moveaxis(b, 0, -1)).tobytes(),
+                                                        dtype="f4"))
+
+    def set_paint(self, layer: np.ndarray | None) -> None:
+        """The painted layer (None: none). The array is copied: a later change of it needs another call."""
+        self.paint = None if layer is None else np.ascontiguousarray(layer, np.uint8).copy()
+        if self._paint_texture is not None:
+            self._paint_texture.release()
+            self._paint_texture = None
+        self._paint_version += 1
+
+    def _paint_layer(self) -> moderngl.Texture:
+        if self._paint_texture is None:
+            from ..world.paint import neutral
+
+            layer = self.paint if self.paint is not None else neutral(1)
+            self._paint_texture = _tiling(self.ctx.texture(layer.shape[1::-1], 4, layer.tobytes()))
+        return self._paint_texture
+
+    def published(self) -> tuple[dict[str, Any], dict[str, int]]:
+        """(name -> texture, name -> version) for the frame, after :meth:`prepare`."""
+        n = self.noise
+        textures = {"noise.base": n.base, "noise.base_nearest": n.base_nearest, "noise.detail": n.detail,
+                    "noise.weather": n.weather, "noise.curl": n.curl, "blue_noise": self._blue_noise}
+        versions = {name: self._noise_version for name in textures}
+        textures["weather.paint"], versions["weather.paint"] = self._paint_layer(), self._paint_version
+        return textures, versions
+
+    def release(self) -> None:
+        for tex in (self._blue_noise, self._paint_texture):
+            if tex is not None:
+                tex.release()
+        self._blue_noise = self._paint_texture = None
+        if self.noise is not None:
+            self.noise.release()
+        self.noise = self._noise_key = None

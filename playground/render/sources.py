@@ -1,0 +1,59 @@
+"""What the driver compiles for a shader of the library: its includes expanded, the generated
+``params.glsl``, and the defines of the pass whose program it is a stage of (``playground shader --expand``).
+
+The noise bakes (``noise/bake_*.frag``) belong to no pass of the frame: they compile with no defines.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Mapping
+
+from .. import GLSL_ROOT, schema
+from ..errors import PlaygroundError
+from ..files import display_path
+from ..gpu.passes import Pass
+from ..gpu.sources import Expanded, expand
+from .passes import default_passes
+
+
+def library_path(name: str | Path, glsl_root: Path = GLSL_ROOT) -> Path:
+    """A shader named as the library names it (``render/clouds.frag``), with the leading ``glsl/`` a
+    checkout shows (``glsl/render/clouds.frag``), or any file's path."""
+    text = str(name)
+    candidates = [glsl_root / text]
+    if text.startswith("glsl/"):
+        candidates.insert(0, glsl_root / text[len("glsl/"):])
+    candidates.append(Path(text))
+    for candidate in candidates:
+        if candidate.is_file():
+            return candidate.resolve()
+    raise PlaygroundError(f"--expand {name}: no such shader file (in {display_path(glsl_root)} or here)")
+
+
+def owner(shader: Path, passes: list[Pass], name: str | None = None, glsl_root: Path = GLSL_ROOT) -> Pass | None:
+    """The pass named ``name``, or the first pass that compiles ``shader``; None for a shader no pass
+    compiles (a noise bake, a file of one's own) when no name is given."""
+    if name is not None:
+        found = next((p for p in passes if p.name == name), None)
+        if found is None:
+            raise PlaygroundError(f"--pass {name}: no such pass; the frame's passes are "
+                                  f"{', '.join(p.name for p in passes)}")
+        return found
+    try:
+        relative = shader.resolve().relative_to(glsl_root.resolve()).as_posix()
+    except ValueError:
+        return None
+    return next((p for p in passes if p.uses(relative)), None)
+
+
+def driver_source(shader: str | Path, values: Mapping[str, Any], pass_name: str | None = None,
+                  glsl_root: Path = GLSL_ROOT) -> tuple[Expanded, Pass | None]:
+    """The source the driver compiles for ``shader`` under ``values``, and the pass it was compiled for."""
+    path = library_path(shader, glsl_root)
+    p = owner(path, default_passes(), pass_name, glsl_root)
+    defines = p.program_defines(schema.defines(values), p.extra_defines(values)) if p is not None else {}
+    # In the order the program cache hands them to the driver: sorted by name, as its key holds them.
+    defines = dict(sorted(defines.items()))
+    return expand(path, roots=(glsl_root,), virtual={"params.glsl": schema.params_glsl()}, defines=defines,
+                  only_read=True), p

@@ -1,0 +1,1 @@
+"""Teaching: the guided tour's chapters and the talk's figures."""

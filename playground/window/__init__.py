@@ -1,0 +1,1 @@
+"""The live window: the app, its panels, camera, controls, presets, captures and the tour's side."""

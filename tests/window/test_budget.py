@@ -1,0 +1,130 @@
+"""The live window's frame budget (playground/window/budget.py), on a fake clock.
+
+Each frame "costs" what a table of frame times says for its level (measured
+orders of magnitude on llvmpipe at 1280x720, independent of the budget's own
+predictor), plus a compile on a level's first frame; the clock advances by it.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from playground import schema
+from playground.window.budget import FrameBudget, levels
+
+#: (render_scale, divisor) -> ms per frame on the slow machine the tests pretend to be
+COST_MS = {("full", 1): 1300.0, ("half", 1): 450.0, ("quarter", 1): 250.0, ("quarter", 2): 120.0, ("quarter", 4): 75.0}
+COMPILE_MS = 600.0  # added to the first frame of each level
+
+
+class SlowMachine:
+    """A fake clock that a frame at a level advances by that level's cost."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+        self.seen: set = set()
+
+    def __call__(self) -> float:
+        return self.now
+
+    def render(self, level) -> float:
+        ms = COST_MS[(level.render_scale, level.divisor)] + (0.0 if level in self.seen else COMPILE_MS)
+        self.seen.add(level)
+        self.now += ms / 1e3
+        return ms
+
+
+def run(budget: FrameBudget, machine: SlowMachine, values: dict, frames: int, move: bool):
+    """``frames`` frames, the camera moved before each when ``move``; the (level, ms) of each."""
+    out = []
+    for _ in range(frames):
+        if move:
+            x, y, z = values["camera_position"]
+            values["camera_position"] = (x + 10.0, y, z)
+        level = budget.plan(values)
+        out.append((level, machine.render(level)))
+        budget.done(converged=False)
+    return out
+
+
+@pytest.mark.parametrize("target, finest", [(100.0, ("quarter", 4)), (130.0, ("quarter", 2))])
+def test_moving_drops_to_the_finest_level_that_holds_the_target(target, finest):
+    machine = SlowMachine()
+    budget = FrameBudget(clock=machine)
+    values = {**schema.defaults(), "target_frame_ms": target}
+    run(budget, machine, values, 3, move=False)  # still: full quality, timed
+    moved = run(budget, machine, values, 20, move=True)
+    # Past the first frames (each level's first frame also compiles), every frame holds the target, at
+    # the finest level that can. A budget that recorded the compiling first frames kept quarter/2 out of
+    # reach for good (quarter/4 at 130 ms); one that never lowered the scale took 1300 ms a frame.
+    settled = moved[6:]
+    assert all(ms <= target for _, ms in settled)
+    assert {(level.render_scale, level.divisor) for level, _ in settled} == {finest}
+    assert budget.mode == "moving" and budget.status().startswith("moving: clouds quarter, tables quarter")
+
+
+class LoadedMachine(SlowMachine):
+    """A quieter machine (a fixed 25 ms a frame for the panel and the blit) whose first timed frames at
+    quarter/2 fall in a passing load."""
+
+    COST_MS = {("full", 1): 2000.0, ("half", 1): 700.0, ("quarter", 1): 300.0, ("quarter", 2): 90.0,
+               ("quarter", 4): 40.0}
+
+    def render(self, level) -> float:
+        key = (level.render_scale, level.divisor)
+        ms = self.COST_MS[key] + (0.0 if level in self.seen else COMPILE_MS)
+        self.seen.add(level)
+        self.loaded = getattr(self, "loaded", 0) + (key == ("quarter", 2))
+        ms += 200.0 if key == ("quarter", 2) and self.loaded <= 3 else 0.0
+        self.now += ms / 1e3
+        return ms
+
+
+def test_a_level_timed_under_a_passing_load_is_tried_again():
+    machine = LoadedMachine()
+    budget = FrameBudget(clock=machine)
+    values = schema.defaults()
+    run(budget, machine, values, 3, move=False)
+    moved = run(budget, machine, values, 400, move=True)  # 16 s at 40 ms
+    # quarter/2 timed at 290 ms (twice, EXPIRY_S apart), quarter/4 meanwhile; then quarter/2 again,
+    # predicted on the line through full and quarter/4 (95 ms), and kept at its 90 ms. Without the
+    # expiry: quarter/4 to the end; with a stale time averaged into the new one: back to quarter/4 after
+    # each try (140 ms).
+    assert [ms for _, ms in moved[-20:]] == [90.0] * 20
+    assert sum(level.divisor == 4 for level, _ in moved) > 50
+
+
+def test_still_returns_to_full_quality_within_the_hold_and_then_converges():
+    machine = SlowMachine()
+    budget = FrameBudget(clock=machine)
+    values = schema.defaults()
+    run(budget, machine, values, 2, move=False)
+    run(budget, machine, values, 10, move=True)
+    after = run(budget, machine, values, 8, move=False)
+    # 75 ms frames: the hold of 0.25 s has passed by the 4th still frame (0.30 s); a budget without the
+    # hold returned at the first (a drag paused for one frame paid a 1.3 s frame), one that never
+    # returned stayed at quarter/4.
+    first_full = next(i for i, (level, _) in enumerate(after) if level == levels(values)[0])
+    assert first_full == 3  # the 4th still frame
+    assert all(level == levels(values)[0] for level, _ in after[first_full:])
+    assert budget.mode == "refining"
+    budget.done(converged=True)
+    assert budget.mode == "full quality" and budget.status() == "full quality"
+
+
+def test_target_zero_or_disabled_is_always_full_quality():
+    for budget, target in ((FrameBudget(clock=SlowMachine()), 0.0), (FrameBudget(clock=SlowMachine(), enabled=False), 100.0)):
+        values = {**schema.defaults(), "target_frame_ms": target}
+        assert {level for level, _ in run(budget, budget.clock, values, 6, move=True)} == {levels(values)[0]}
+
+
+def test_levels_never_finer_than_the_values_and_shrink_the_shadow_map_like_the_tables():
+    values = {**schema.defaults(), "render_scale": "half", "table_scale": "full", "shadow_map_size": 256}
+    ladder = levels(values)
+    assert [(lv.render_scale, lv.table_scale, lv.divisor) for lv in ladder] == [
+        ("half", "full", 1), ("half", "half", 1), ("quarter", "quarter", 1), ("quarter", "quarter", 2),
+        ("quarter", "quarter", 4)]
+    assert ladder[0].apply(values) == values
+    assert ladder[1].apply(values)["shadow_map_size"] == 128
+    assert ladder[-1].apply(values)["shadow_map_size"] == 64
+    assert ladder[-1].size((1280, 720)) == (320, 180) and ladder[-1].size((257, 161)) == (65, 41)
