@@ -1,25 +1,33 @@
-"""An on-disk cache for generated data (noise volumes, blue noise), keyed by parameters.
+"""The on-disk caches: generated data (noise volumes, blue noise, weather states) and traced truths.
 
-Generated arrays are stored as ``.npy`` files under ``$CLOUD_PLAYGROUND_CACHE``
-(default: ``$XDG_CACHE_HOME/cloud-playground`` or ``~/.cache/cloud-playground``).
-The key is a hash of the generator's name, version and parameters, so any change
-of parameters produces a new entry and a stale file is never read. Writes are
-atomic (temporary file, then rename), so a crash never leaves a half-written entry.
+An entry is one ``.npz`` file holding its arrays and the key it was written under (``__key__``: the
+JSON of the package version and every value that made it, the shaders' content among them). Reading
+an entry checks everything it holds: that it opens, that its key is the one asked for, that it has
+the arrays asked for with their shapes and types, and that no float is NaN or infinite. Anything else
+is a miss: the entry is computed again and replaced, with one line on stderr the first time. Writes are
+atomic (a temporary file, then a rename), so a crash never leaves a half-written entry.
+
+Generated data lives under ``$CLOUD_PLAYGROUND_CACHE`` (default ``$XDG_CACHE_HOME/cloud-playground``
+or ``~/.cache/cloud-playground``); a truth lives in the folder ``--truth-cache`` names.
 """
 
 from __future__ import annotations
 
 import hashlib
-import json
 import io
+import json
 import os
+import sys
+import zipfile
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Mapping
 
 import numpy as np
 
+from . import __version__
 from .errors import PlaygroundError
-from .files import atomic_write
+from .files import atomic_write, display_path
 
 
 def cache_dir() -> Path:
@@ -30,23 +38,94 @@ def cache_dir() -> Path:
     return Path(base) / "cloud-playground"
 
 
-def cache_key(name: str, params: dict) -> str:
-    blob = json.dumps({"name": name, **params}, sort_keys=True, default=str)
-    return f"{name}-{hashlib.sha256(blob.encode()).hexdigest()[:16]}"
+def key_text(key: Mapping) -> str:
+    """The text an entry stores as its key: the package version and ``key``, as sorted JSON."""
+    return json.dumps({"version": __version__, **key}, sort_keys=True, default=str)
 
 
-def cached_array(name: str, params: dict, compute: Callable[[], np.ndarray]) -> np.ndarray:
-    """Return ``compute()``, loading it from the cache when the same ``params`` made it before."""
-    path = cache_dir() / f"{cache_key(name, params)}.npy"
+def cache_key(name: str, params: Mapping) -> str:
+    """An entry's file name (without the suffix): ``name`` and a hash of its key."""
+    return f"{name}-{hashlib.sha256(key_text({'name': name, **params}).encode()).hexdigest()[:16]}"
+
+
+@dataclass(frozen=True)
+class Expect:
+    """What an array of an entry must be: its shape (None: any) and its dtype (None: any)."""
+
+    shape: tuple[int, ...] | None = None
+    dtype: str | None = None
+
+    def fault(self, array: np.ndarray) -> str | None:
+        if self.shape is not None and tuple(array.shape) != tuple(self.shape):
+            return f"shape {tuple(array.shape)}, not {tuple(self.shape)}"
+        if self.dtype is not None and array.dtype != np.dtype(self.dtype):
+            return f"dtype {array.dtype}, not {np.dtype(self.dtype)}"
+        if array.dtype.kind == "f" and not np.isfinite(array).all():
+            return "NaN or infinite values"
+        return None
+
+
+_warned: set[str] = set()
+
+
+def _miss(path: Path, reason: str) -> None:
+    where = str(path)
+    if where not in _warned:
+        _warned.add(where)
+        print(f"playground: cache entry {display_path(path)}: {reason}; computed again", file=sys.stderr)
+
+
+def read_entry(path: Path, key: Mapping, expect: Mapping[str, Expect]) -> dict[str, np.ndarray] | None:
+    """The arrays of the entry at ``path`` if it was written under ``key`` and holds what ``expect``
+    names (name -> :class:`Expect`), else None: a missing file silently, any other fault with a line."""
     try:
-        return np.load(path, allow_pickle=False)
-    except (OSError, ValueError):
-        pass  # missing or unreadable: recompute and replace
-    array = np.ascontiguousarray(compute())
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {name: data[name] for name in data.files}
+    except FileNotFoundError:
+        return None
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as exc:
+        _miss(path, f"unreadable ({type(exc).__name__}: {' '.join(str(exc).split())[:80]})")
+        return None
+    stored = arrays.pop("__key__", None)
+    if stored is None or stored.shape != () or str(stored) != key_text(key):
+        _miss(path, "written under another key")
+        return None
+    for name, want in expect.items():
+        if name not in arrays:
+            _miss(path, f"no array {name!r}")
+            return None
+        fault = want.fault(arrays[name])
+        if fault:
+            _miss(path, f"{name}: {fault}")
+            return None
+    return arrays
+
+
+def write_entry(path: Path, key: Mapping, arrays: Mapping[str, np.ndarray], *, required: bool = False) -> None:
+    """Write an entry atomically; a folder that cannot be written only costs time, unless ``required``."""
     buffer = io.BytesIO()
-    np.save(buffer, array, allow_pickle=False)
+    np.savez(buffer, __key__=np.array(key_text(key)), **{n: np.asarray(a) for n, a in arrays.items()})
     try:
-        atomic_write(path, buffer.getvalue())
+        atomic_write(path, buffer.getvalue(), what=f"the cache entry {path}")
     except PlaygroundError:
-        pass  # a read-only cache only costs time
-    return array
+        if required:
+            raise
+
+
+def cached_entry(path: Path, key: Mapping, expect: Mapping[str, Expect],
+                 compute: Callable[[], Mapping[str, np.ndarray]]) -> dict[str, np.ndarray]:
+    """The entry at ``path`` (:func:`read_entry`), or ``compute()``'s arrays, written there."""
+    found = read_entry(path, key, expect)
+    if found is not None:
+        return found
+    arrays = {name: np.asarray(a) for name, a in compute().items()}
+    if not any(want.fault(arrays[name]) for name, want in expect.items()):  # a faulty result is never kept
+        write_entry(path, key, arrays)
+    return arrays
+
+
+def cached_array(name: str, params: Mapping, compute: Callable[[], np.ndarray],
+                 expect: Expect = Expect()) -> np.ndarray:
+    """``compute()``, or the array the same ``params`` made before, from the generated-data cache."""
+    path = cache_dir() / f"{cache_key(name, params)}.npz"
+    return cached_entry(path, {"name": name, **params}, {"array": expect}, lambda: {"array": compute()})["array"]

@@ -26,7 +26,6 @@ import time
 import traceback
 from pathlib import Path
 
-from . import GLSL_ROOT
 from . import presets, schema
 from .errors import PlaygroundError
 from .files import remove_stale_temporaries
@@ -93,6 +92,8 @@ def build_parser() -> argparse.ArgumentParser:
                        help=f"write the table as JSON (default {DEFAULT_BENCH}, which 'playground figures' reads)")
     bench.add_argument("--out-dir", default="out/bench", help="folder for each rung's image (default out/bench)")
     bench.add_argument("--frames", type=int, default=5, help="timed frames per rung after warm-up (default 5)")
+    bench.add_argument("--rungs", metavar="NAME,...", help="only these rungs, and the reference they are measured "
+                       "against (default: every rung); each still holds every optimisation before it")
     bench.add_argument("--truth-spp", default="64", metavar="N",
                        help="samples per pixel of the path-traced truth each rung is measured against, traced at a "
                             "quarter of each side (default 64; 0: no truth column)")

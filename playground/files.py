@@ -150,3 +150,26 @@ def save_npy(array: np.ndarray, path: str | Path) -> Path:
     buffer = io.BytesIO()
     np.save(buffer, array)
     return atomic_write(path, buffer.getvalue(), what=f"--out {path}")
+
+
+def read_image(path: str | Path, most: tuple[int, int], what: str):
+    """A PNG (or any image PIL reads) decoded, once its header says it is at most ``most`` (width,
+    height), as a ``PIL.Image.Image``: a picture the size of a decompression bomb is refused in one line
+    that names the file, its size and the size expected, before a pixel of it is decoded. ``what`` names
+    the picture."""
+    from PIL import Image, UnidentifiedImageError
+
+    where = display_path(path)
+    try:
+        with Image.open(path) as image:  # reads the header only
+            width, height = image.size
+            if width > most[0] or height > most[1]:
+                raise PlaygroundError(f"{where}: {what} is {width}x{height}; at most {most[0]}x{most[1]} is read")
+            image.load()
+            return image.copy()
+    except Image.DecompressionBombError as exc:  # PIL's own limit, met before ours at its header
+        found = re.search(r"\((\d+) pixels\)", str(exc))
+        size = f"{int(found.group(1)):,} pixels" if found else "too large"
+        raise PlaygroundError(f"{where}: {what} is {size}; at most {most[0]}x{most[1]} is read") from None
+    except (UnidentifiedImageError, OSError, SyntaxError, ValueError) as exc:
+        raise PlaygroundError(f"{where}: not a readable image for {what} ({' '.join(str(exc).split())[:120]})") from None

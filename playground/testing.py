@@ -114,14 +114,22 @@ def difference_image(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.zeros(d.shape, np.uint8) if top == 0 else np.rint(d * (255.0 / top)).astype(np.uint8)
 
 
-def _read_png(path: Path) -> np.ndarray:
-    from PIL import Image
+#: The largest golden read (width, height): a picture past it is refused before it is decoded.
+MAX_GOLDEN = (8192, 8192)
 
-    with Image.open(path) as picture:
-        if picture.mode not in ("L", "RGB", "RGBA"):
-            raise AssertionError(f"{path}: a golden is an 8-bit L, RGB or RGBA PNG, this one is {picture.mode} "
-                                 "(rewrite it with pytest --update-goldens)")
-        return np.asarray(picture).copy()
+
+def _read_png(path: Path) -> np.ndarray:
+    from .errors import PlaygroundError
+    from .files import read_image
+
+    try:
+        picture = read_image(path, MAX_GOLDEN, "a golden")
+    except PlaygroundError as exc:
+        raise AssertionError(f"{exc} (rewrite it with pytest --update-goldens)") from None
+    if picture.mode not in ("L", "RGB", "RGBA"):
+        raise AssertionError(f"{path}: a golden is an 8-bit L, RGB or RGBA PNG, this one is {picture.mode} "
+                             "(rewrite it with pytest --update-goldens)")
+    return np.asarray(picture).copy()
 
 
 def _write_png(path: Path, image: np.ndarray) -> Path:

@@ -14,7 +14,6 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from playground import testing
 from playground.testing import Goldens, assert_finite, assert_image_close
 
 #: "-p playground.pytest_plugin" is a no-op where the package's entry point is installed. Hypothesis's
@@ -200,3 +199,16 @@ def test_playground_render_gives_the_frame_its_arguments_ask_for(pytester):
             np.testing.assert_array_equal(again, one)
     """))
     pytester.runpytest(*PLUGIN).assert_outcomes(passed=1)
+
+
+def test_a_golden_the_size_of_a_bomb_is_refused_before_it_is_decoded(tmp_path):
+    from playground.testing import _read_png
+
+    from helpers.images import png_header_only
+
+    path = tmp_path / "big.png"
+    path.write_bytes(png_header_only(30000, 30000))
+    with pytest.raises(AssertionError) as info:
+        _read_png(path)
+    text = str(info.value)
+    assert "\n" not in text and "big.png: a golden is 900,000,000 pixels; at most 8192x8192 is read" in text, text

@@ -77,7 +77,7 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -154,15 +154,22 @@ def view_limits(values: Mapping[str, Any]) -> tuple[float, int]:
     return distance, min(most, math.ceil(distance / REFERENCE_STEP) + 1)
 
 
-def ladder(values: Mapping[str, Any]) -> list[tuple[Rung, dict[str, Any]]]:
-    """Each rung with its full parameter values: the reference, then one optimisation more per rung."""
+def ladder(values: Mapping[str, Any], only: Sequence[str] | None = None) -> list[tuple[Rung, dict[str, Any]]]:
+    """Each rung with its full parameter values: the reference, then one optimisation more per rung.
+
+    ``only``: the rungs to keep besides the reference (each still holds every optimisation before it).
+    """
+    unknown = [name for name in only or () if name not in RUNG_NAMES]
+    if unknown:
+        raise PlaygroundError(f"--rungs {','.join(unknown)}: no such rung; the rungs are {', '.join(RUNG_NAMES)}")
     distance, steps = view_limits(values)
     current = schema.override(values, {**REFERENCE, "max_distance": distance, "max_steps": steps}, "bench")
     out = []
-    for rung in RUNGS:
+    for i, rung in enumerate(RUNGS):
         changes = {name: values[name] for name in rung.turns_on}
         current = schema.override(current, {**changes, **rung.sets}, "bench")
-        out.append((rung, current))
+        if i == 0 or only is None or rung.name in only:
+            out.append((rung, current))
     return out
 
 
@@ -239,7 +246,7 @@ def time_frame(renderer, values: Mapping[str, Any], size: tuple[int, int], frame
 def run_ladder(ctx, values: Mapping[str, Any], size: tuple[int, int], frames: int = 5,
                progress: Callable[[str], None] | None = None, truth_spp: int = 0,
                truth_cache: Path | None = None, warm_up_again_ms: float | None = None,
-               fast_frame_ms: float | None = None) -> list[RungResult]:
+               fast_frame_ms: float | None = None, only: Sequence[str] | None = None) -> list[RungResult]:
     """Time every rung and measure its converged image against the reference's (and, with
     ``truth_spp``, its clouds' light against the path-traced truth).
 
@@ -250,7 +257,8 @@ def run_ladder(ctx, values: Mapping[str, Any], size: tuple[int, int], frames: in
     varies (other work on its cores) slows every rung alike; a fast rung's timed frame follows an
     untimed one of its own, so that it finds the caches as the frame before it left them, not as
     the rung before it did. Last, each rung renders a whole window (N frames): its converged image.
-    ``warm_up_again_ms`` and ``fast_frame_ms`` default to WARM_UP_AGAIN_MS and FAST_FRAME_MS.
+    ``warm_up_again_ms`` and ``fast_frame_ms`` default to WARM_UP_AGAIN_MS and FAST_FRAME_MS; ``only``
+    keeps those rungs and the reference (:func:`ladder`).
     """
     from ..render.renderer import Renderer
 
@@ -261,7 +269,7 @@ def run_ladder(ctx, values: Mapping[str, Any], size: tuple[int, int], frames: in
         raise PlaygroundError(f"--frames {frames}: at least 1 timed frame per rung")
     use_queries = queries_time_whole_passes(ctx)
     tick = progress or (lambda name: None)
-    rungs = ladder(values)
+    rungs = ladder(values, only)
     renderers: list = []
     counts = [0] * len(rungs)
     timed: list[list[tuple[float, float]]] = [[] for _ in rungs]
@@ -403,13 +411,15 @@ def run_bench(args) -> int:
         # Frames per rung: a warm-up of 1 to 3, the timed ones, and a window for the image (and one
         # for its clouds' light, with a truth).
         # (a fast rung renders an untimed frame before each timed one)
-        total = sum(3 + 2 * frames + (2 if truth_spp else 1) * frames_to_converge(v) for _, v in ladder(values))
+        only = [name.strip() for name in args.rungs.split(",") if name.strip()] if args.rungs else None
+        total = sum(3 + 2 * frames + (2 if truth_spp else 1) * frames_to_converge(v) for _, v in ladder(values, only))
         with tqdm(total=total, desc="bench", unit="frame", file=sys.stderr, leave=False) as bar:
             def progress(name: str) -> None:
                 bar.set_description(name)
                 bar.update(1)
 
-            results = run_ladder(ctx, values, size, frames, progress, truth_spp, truth_cache_dir(args.truth_cache))
+            results = run_ladder(ctx, values, size, frames, progress, truth_spp, truth_cache_dir(args.truth_cache),
+                                 only=only)
 
     sys.stdout.write(table(results))
     if truth_spp:

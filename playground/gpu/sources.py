@@ -33,6 +33,7 @@ GLSL_VERSION = "#version 330 core"
 
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*(//.*)?$')
 _VERSION = re.compile(r"^\s*#\s*version\b")
+_LINE = re.compile(r"^\s*#\s*line\s+(\d+)(\s+\d+)?\s*(//.*)?$")
 # Driver log formats: Mesa "0:28(16): error: ...", and for its preprocessor (#error, an
 # unterminated #if, a bad macro call) "1:6(1): preprocessor error: Unterminated #if"; NVIDIA
 # "0(7) : error C0000: ...", AMD/Intel "ERROR: 0:131: ...". (vispy's gloo/glir.py parses the same three.)
@@ -101,6 +102,8 @@ class _Frame:
     lines: list[str]
     here: Path | None  # folder its includes are looked up in first (None for a virtual file)
     next: int = 0
+    #: the file's own ``#line`` directives: the number a message gives its line k is k + offset
+    offset: int = 0
 
 
 def _read(path: Path, chain: list[str]) -> str:
@@ -256,7 +259,15 @@ class _Expander:
         if not m:
             if _VERSION.match(line) and len(self.chain) > 1:
                 raise IncludeError(f"{display_path(frame.key)}:{number}: #version is only allowed in the root shader{_chain_text(self.chain)}")
-            self._emit(frame.sid, number, line)
+            renumber = _LINE.match(line)
+            if renumber:
+                # A file's own #line: the lines after it are numbered from it, as the driver would number
+                # them, in this file (its source number, if any, is the expander's to give). The directive
+                # itself becomes an empty line, so that the driver's numbering stays the table's.
+                self._emit(frame.sid, number + frame.offset, "")
+                frame.offset = int(renumber.group(1)) - (number + 1)
+                return
+            self._emit(frame.sid, number + frame.offset, line)
             return
         name = m.group(1)
         target = _resolve(name, frame.here, self.search, self.virtual)

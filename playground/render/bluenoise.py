@@ -29,7 +29,7 @@ import itertools
 
 import numpy as np
 
-from ..cache import cached_array
+from ..cache import Expect, cached_array
 
 __all__ = [
     "blue_noise_textures",
@@ -228,7 +228,7 @@ def blue_noise_textures(size: int = 64, count: int = 3) -> np.ndarray:
         return np.stack([void_and_cluster(size, sigma=sigma, seed=i) for i in range(count)])
 
     params = {"size": size, "count": count, "sigma": sigma, "version": _VERSION}
-    return cached_array("bluenoise", params, compute).astype(np.float32, copy=False)
+    return cached_array("bluenoise", params, compute, Expect((count, size, size))).astype(np.float32, copy=False)
 
 
 @functools.lru_cache(maxsize=None)

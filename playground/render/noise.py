@@ -16,7 +16,7 @@ import moderngl
 import numpy as np
 
 from .. import GLSL_ROOT
-from ..cache import cached_array
+from ..cache import Expect, cached_array
 from ..gpu.context import unbind
 from ..gpu.programs import compile_program
 from ..gpu.sources import expand
@@ -75,19 +75,24 @@ def bake_arrays(ctx: moderngl.Context, values: Mapping[str, object]) -> dict[str
                    octaves=values["coverage_octaves"], clustering=values["coverage_clustering"], seed=seed)
     return {
         "base": cached_array("base-noise", {**base, "src": _source_hash("noise/bake_base.frag")},
-                             lambda: _bake_volume(ctx, "noise/bake_base.frag", **base)),
+                             lambda: _bake_volume(ctx, "noise/bake_base.frag", **base), _texels(base["size"], 3)),
         "detail": cached_array("detail-noise", {**detail, "src": _source_hash("noise/bake_detail.frag")},
-                               lambda: _bake_volume(ctx, "noise/bake_detail.frag", **detail)),
+                               lambda: _bake_volume(ctx, "noise/bake_detail.frag", **detail), _texels(detail["size"], 3)),
         "weather": cached_array("weather-map", {**weather, "src": _source_hash("noise/bake_weather.frag"), "eq": 1},
                                 lambda: _equalized(_run_pass(ctx, "noise/bake_weather.frag", (weather["size"],) * 2, dict(
                                     u_size=weather["size"], u_frequency=weather["frequency"],
                                     u_octaves=weather["octaves"], u_clustering=float(weather["clustering"]),
-                                    u_seed=seed)))),
+                                    u_seed=seed))), _texels(weather["size"], 2)),
         "curl": cached_array("curl-field", {**CURL, "seed": seed, "src": _source_hash("noise/bake_curl.frag")},
                              lambda: _stretched(_run_pass(ctx, "noise/bake_curl.frag", (CURL["size"],) * 2, dict(
                                  u_size=CURL["size"], u_frequency=CURL["frequency"], u_octaves=CURL["octaves"],
-                                 u_seed=seed)))),
+                                 u_seed=seed))), _texels(CURL["size"], 2)),
     }
+
+
+def _texels(size: int, dims: int) -> Expect:
+    """What a baked texture's cache entry must hold: size texels along each of ``dims`` axes, RGBA8."""
+    return Expect((int(size),) * dims + (4,), "uint8")
 
 
 def _stretched(curl: np.ndarray) -> np.ndarray:

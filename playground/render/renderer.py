@@ -65,6 +65,7 @@ from .frame import Frame
 from .history import TemporalWindow
 from .passes import default_passes
 from .scene_textures import SceneTextures
+from .sources import sources_hash
 from .targets import Targets
 from .uniforms import frame_builtins, render_size
 from .upscale import clouds_size, frames_to_converge, upscaling
@@ -198,6 +199,10 @@ class Renderer:
     def _program_of(self, p: Pass, values: Mapping[str, Any], extra: Mapping[str, int]) -> moderngl.Program:
         vertex = self.glsl_root / (p.vertex or FULLSCREEN_VERTEX)
         return self.programs.get(vertex, self._path(p)[0], p.program_defines(self._defines_of(values), extra))
+
+    def sources_hash(self, *frames: Mapping[str, Any]) -> str:
+        """A hash of every shader file the frames of these values read (:func:`sources.sources_hash`)."""
+        return sources_hash(self.passes, frames, self.glsl_root, tuple(Path(r) for r in self.roots))
 
     def validate(self, key: tuple, program: moderngl.Program) -> None:
         """Check a rebuilt program before it replaces the last good one (the ProgramCache calls it).

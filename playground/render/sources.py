@@ -6,13 +6,14 @@ The noise bakes (``noise/bake_*.frag``) belong to no pass of the frame: they com
 
 from __future__ import annotations
 
+import hashlib
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Iterable, Mapping
 
 from .. import GLSL_ROOT, schema
 from ..errors import PlaygroundError
 from ..files import display_path
-from ..gpu.passes import Pass
+from ..gpu.passes import FULLSCREEN_VERTEX, Pass
 from ..gpu.sources import Expanded, expand
 from .passes import default_passes
 
@@ -57,3 +58,26 @@ def driver_source(shader: str | Path, values: Mapping[str, Any], pass_name: str 
     defines = dict(sorted(defines.items()))
     return expand(path, roots=(glsl_root,), virtual={"params.glsl": schema.params_glsl()}, defines=defines,
                   only_read=True), p
+
+
+#: The noise bakes: every frame reads their textures.
+NOISE_BAKES = ("noise/bake_base.frag", "noise/bake_detail.frag", "noise/bake_weather.frag", "noise/bake_curl.frag")
+
+
+def sources_hash(passes: Iterable[Pass], frames: Iterable[Mapping[str, Any]], glsl_root: Path = GLSL_ROOT,
+                 roots: Iterable[Path] = ()) -> str:
+    """A hash of every shader file that the frames of ``frames`` (their values) read: the expanded
+    sources of each pass enabled in any of them, from ``roots`` then ``glsl_root``, and of the noise
+    bakes. What a cache of the frames' results is keyed by besides their values, so that an edit of
+    any file they include makes the cache miss."""
+    frames = list(frames)
+    search = (*roots, glsl_root)
+    virtual = {"params.glsl": schema.params_glsl()}
+    stages: list[Path] = [GLSL_ROOT / bake for bake in NOISE_BAKES]
+    for p in passes:
+        if any(p.is_enabled(values) for values in frames):
+            stages += [glsl_root / (p.vertex or FULLSCREEN_VERTEX), glsl_root / p.fragment]
+    digest = hashlib.sha256()
+    for stage in dict.fromkeys(stages):
+        digest.update(expand(stage, roots=search, virtual=virtual).text.encode())
+    return digest.hexdigest()[:16]

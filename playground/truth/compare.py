@@ -122,23 +122,27 @@ def truth_halves(renderer, values: Mapping[str, Any], size, spp: int) -> tuple[d
         cut.append(tracer.cut_fraction())
         return image[..., :3]
 
-    terms = {"single": dict(truth_max_scattering=1, light_sources="sun"),
-             "sun": dict(truth_max_scattering=0, light_sources="sun"),
-             "ambient": dict(truth_max_scattering=0, light_sources="sky")}
-    halves = {term: tuple(truth(seed, **changes) for seed in (0, 1)) for term, changes in terms.items()}
+    halves = {term: tuple(truth(seed, **changes) for seed in (0, 1)) for term, changes in TRUTH_TERMS.items()}
     halves["final"] = tuple(halves["sun"][k] + halves["ambient"][k] for k in (0, 1))
     return halves, max(cut)
 
 
-def truth_key(values: Mapping[str, Any], size, spp: int) -> str:
-    """A name for the truth of a view: a hash of what the tracer reads, the size and the samples."""
-    import hashlib
+#: The truth's terms as compare traces them: the changes to the view of each (truth_halves)
+TRUTH_TERMS = {"single": dict(truth_max_scattering=1, light_sources="sun"),
+               "sun": dict(truth_max_scattering=0, light_sources="sun"),
+               "ambient": dict(truth_max_scattering=0, light_sources="sky")}
 
+
+def truth_key(renderer, values: Mapping[str, Any], size, spp: int) -> dict:
+    """What a view's truth is a function of: the values the tracer reads, the size, the samples, and
+    the content of every shader file its frames read (from the renderer's library, a copy or the
+    installed one); the package version joins it in the cache (playground.cache)."""
     from ..render.path_tracer import NOT_TRACED
 
     traced = {k: v for k, v in sorted(values.items()) if k not in NOT_TRACED}
-    text = json.dumps([traced, list(size), spp], sort_keys=True, default=str)
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
+    frames = [{**values, "render_mode": "path-traced", **changes} for changes in TRUTH_TERMS.values()]
+    return {"name": "truth", "values": json.loads(json.dumps(traced, default=str)), "size": list(size),
+            "spp": int(spp), "shaders": renderer.sources_hash(*frames)}
 
 
 def truth_cache_dir(text: str) -> Path | None:
@@ -147,22 +151,25 @@ def truth_cache_dir(text: str) -> Path | None:
 
 
 def cached_truth_halves(renderer, values: Mapping[str, Any], size, spp: int, cache_dir: Path | None):
-    """truth_halves, read from ``cache_dir/truth-KEY.npz`` where an earlier run left it (or written
-    there): the fit's trials and a second march then trace nothing."""
+    """truth_halves, read from ``cache_dir/truth-KEY.npz`` where an earlier run left it under the same
+    key (:func:`truth_key`), or written there: the fit's trials and a second march then trace nothing.
+    An entry that is cut short, of another key or shape, or not finite is traced again (playground.cache)."""
+    from ..cache import Expect, cache_key, cached_entry
+
     if cache_dir is None:
         return truth_halves(renderer, values, size, spp)
-    path = Path(cache_dir) / f"truth-{truth_key(values, size, spp)}.npz"
-    if path.exists():
-        data = np.load(path)
-        halves = {term: (data[f"{term}0"], data[f"{term}1"]) for term in TERMS}
-        return halves, float(data["cut"])
-    import io
+    key = truth_key(renderer, values, size, spp)
+    path = Path(cache_dir) / f"truth-{cache_key('truth', key).split('-', 1)[1]}.npz"
+    image = Expect((int(size[1]), int(size[0]), 3), "float32")
+    expect = {"cut": Expect((), None), **{f"{term}{k}": image for term in TERMS for k in (0, 1)}}
 
-    halves, cut = truth_halves(renderer, values, size, spp)
-    buffer = io.BytesIO()
-    np.savez(buffer, cut=cut, **{f"{term}{k}": halves[term][k] for term in TERMS for k in (0, 1)})
-    atomic_write(path, buffer.getvalue(), what=f"the truth cache {path}")
-    return halves, cut
+    def trace() -> dict:
+        halves, cut = truth_halves(renderer, values, size, spp)
+        return {"cut": np.float64(cut), **{f"{term}{k}": np.asarray(halves[term][k], np.float32)
+                                           for term in TERMS for k in (0, 1)}}
+
+    data = cached_entry(path, key, expect, trace)
+    return {term: (data[f"{term}0"], data[f"{term}1"]) for term in TERMS}, float(data["cut"])
 
 
 def real_time_terms(renderer, values: Mapping[str, Any], size) -> dict[str, np.ndarray]:
@@ -185,8 +192,19 @@ def cloud_blocks(alpha: np.ndarray, block: int = BLOCK) -> np.ndarray:
     return block_means(alpha, block) < CLOUD_TRANSMITTANCE
 
 
+def require_cloud(alpha: np.ndarray, block: int = BLOCK) -> np.ndarray:
+    """The blocks with cloud; a view with none stops with one line, since no error can be measured there."""
+    cloud = cloud_blocks(alpha, block)
+    if not cloud.any():
+        h, w = alpha.shape[:2]
+        raise PlaygroundError(f"no {block}x{block} block of the {w}x{h} view holds cloud (a block mean of the "
+                              f"transmittance below {CLOUD_TRANSMITTANCE}), so there is no error to measure: "
+                              "use a larger --size, a smaller --block or a cloudier view")
+    return cloud
+
+
 def rows(real_time: Mapping[str, np.ndarray], halves: Mapping[str, tuple], block: int = BLOCK) -> list[Row]:
-    cloud = cloud_blocks(real_time["alpha"], block)
+    cloud = require_cloud(real_time["alpha"], block)
     return [errors(term, real_time[term], 0.5 * (halves[term][0] + halves[term][1]), cloud, halves[term], block)
             for term in TERMS]
 
@@ -194,8 +212,9 @@ def rows(real_time: Mapping[str, np.ndarray], halves: Mapping[str, tuple], block
 def compare(renderer, values: Mapping[str, Any], size, spp: int, march: str = "converged",
             cache_dir: Path | None = None, block: int = BLOCK) -> tuple[list[Row], dict]:
     """The rows, and per term (real-time, truth) images, "alpha" and "cut"."""
-    halves, cut = cached_truth_halves(renderer, values, size, spp, cache_dir)
     real_time = real_time_terms(renderer, march_values(values, march), size)
+    require_cloud(real_time["alpha"], block)  # before the truth is traced for nothing
+    halves, cut = cached_truth_halves(renderer, values, size, spp, cache_dir)
     images = {term: (real_time[term], 0.5 * (halves[term][0] + halves[term][1])) for term in TERMS}
     return rows(real_time, halves, block), {**images, "alpha": real_time["alpha"], "cut": cut}
 

@@ -27,7 +27,8 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from .. import presets, schema
-from .compare import BLOCK, Row, _resolved, cached_truth_halves, format_table, march_values, real_time_terms, rows, truth_cache_dir
+from .compare import (BLOCK, Row, _resolved, cached_truth_halves, format_table, march_values, real_time_terms,
+                      require_cloud, rows, truth_cache_dir)
 
 #: The parameters fitted: Wrenninge's octaves. Schneider's powder is not: it darkens single
 #: scattering as well, which is right against the truth (and which a trial does not render again).
@@ -65,9 +66,10 @@ class View:
 def prepare_view(renderer, name: str, values: Mapping[str, Any], size, spp: int, cache_dir: Path | None,
                  block: int = BLOCK) -> View:
     """The view's truth (traced or read from the cache) and its fixed real-time terms, converged."""
-    halves, _ = cached_truth_halves(renderer, values, size, spp, cache_dir)
     marched = march_values(values, "converged")
     fixed = real_time_terms(renderer, marched, size)
+    require_cloud(fixed["alpha"], block)  # before the truth is traced for nothing
+    halves, _ = cached_truth_halves(renderer, values, size, spp, cache_dir)
     return View(name, marched, tuple(size), halves, fixed, block)
 
 

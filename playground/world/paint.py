@@ -103,15 +103,11 @@ def save(layer: np.ndarray, path: str | Path) -> Path:
 
 def load(path: str | Path, size: int | None = None) -> np.ndarray:
     """A layer from its PNG; a file that is no PNG, or not square (or not ``size`` texels), is refused."""
-    from PIL import Image, UnidentifiedImageError
+    from ..files import read_image
 
     path = Path(path)
-    try:
-        with Image.open(path) as image:
-            image.load()
-            layer = np.asarray(image.convert("RGBA"), np.uint8).copy()
-    except (UnidentifiedImageError, OSError, SyntaxError, ValueError) as exc:
-        raise PlaygroundError(f"{path}: not a readable PNG painted layer ({schema_clip(str(exc))})") from None
+    most = max_layer_size()
+    layer = np.asarray(read_image(path, (most, most), "the painted layer").convert("RGBA"), np.uint8).copy()
     if layer.shape[0] != layer.shape[1] or (size is not None and layer.shape[0] != size):
         want = f"{size}x{size}" if size is not None else "square"
         raise PlaygroundError(f"{path}: painted layer is {layer.shape[1]}x{layer.shape[0]}; expected {want} "
@@ -119,7 +115,8 @@ def load(path: str | Path, size: int | None = None) -> np.ndarray:
     return layer
 
 
-def schema_clip(text: str) -> str:
-    from ..schema import clip
+def max_layer_size() -> int:
+    """The widest layer read: the largest weather map (weather_size)."""
+    from ..schema import lookup
 
-    return clip(text)
+    return int(lookup("weather_size", "paint").max)

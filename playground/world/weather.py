@@ -24,9 +24,11 @@ import moderngl
 import numpy as np
 
 from . import clock
-from ..cache import cached_array
+from ..cache import Expect, cache_dir, cache_key, cached_array, read_entry
 from ..errors import PlaygroundError
 from ..gpu.passes import Pass
+from ..gpu.sources import expand
+from ..schema import params_glsl
 
 #: simulated seconds per step
 STEP_SECONDS = 60.0
@@ -121,7 +123,9 @@ class SimulationPass(Pass):
 
     def _state_key(self, renderer, values: Mapping[str, Any]) -> tuple:
         """What the state depends on: the values, the ground, the step shader's text, the GL renderer."""
-        source = (renderer.glsl_root / self.fragment).read_bytes()
+        # The step shader as the driver reads it, its includes and all (a copy of the library's, if the renderer has one).
+        source = expand(renderer.glsl_root / self.fragment, roots=(renderer.glsl_root,),
+                        virtual={"params.glsl": params_glsl()}).text.encode()
         surface = self.ground(values)
         if surface.shape[0] != values["weather_size"]:
             raise PlaygroundError(f"weather surface is {surface.shape[0]} texels wide; weather_size is "
@@ -206,16 +210,18 @@ class SimulationPass(Pass):
     def _cache_params(self, bucket: int) -> dict:
         return {"key": self._disk_key, "bucket": bucket, "dt": STEP_SECONDS, "per": BUCKET_STEPS}
 
-    def _load(self, values, bucket: int) -> np.ndarray | None:
-        from ..cache import cache_dir, cache_key
+    def _state_expect(self, values) -> Expect:
+        size = int(values["weather_size"])
+        return Expect((size, size, 4), "float32")
 
-        path = cache_dir() / f"{cache_key('weather-state', self._cache_params(bucket))}.npy"
-        try:
-            state = np.load(path, allow_pickle=False)
-        except (OSError, ValueError):
+    def _load(self, values, bucket: int) -> np.ndarray | None:
+        params = self._cache_params(bucket)
+        path = cache_dir() / f"{cache_key('weather-state', params)}.npz"
+        found = read_entry(path, {"name": "weather-state", **params}, {"array": self._state_expect(values)})
+        if found is None:
             return None
-        self._buckets[bucket] = state
-        return state
+        self._buckets[bucket] = found["array"]
+        return found["array"]
 
     def _store(self, values, step: int) -> None:
         bucket = step // BUCKET_STEPS
@@ -223,7 +229,7 @@ class SimulationPass(Pass):
             return
         state = self.state()
         self._buckets[bucket] = state
-        cached_array("weather-state", self._cache_params(bucket), lambda: state)
+        cached_array("weather-state", self._cache_params(bucket), lambda: state, self._state_expect(values))
 
     def state(self) -> np.ndarray:
         """The current state, (size, size, 4) float32: vapour, cloud water, buoyancy, 0."""

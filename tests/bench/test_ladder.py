@@ -109,19 +109,25 @@ def test_run_ladder_measures_every_rung_against_the_reference():
 
 
 def test_the_bench_command_prints_the_table_and_writes_json_and_images(tmp_path, capsys):
+    """The command's plumbing, on two rungs (test_run_ladder_measures_every_rung_against_the_reference
+    runs them all): the table, an image a rung, the JSON rows, each measured against a truth."""
     out = tmp_path / "images"
     path = tmp_path / "ladder.json"
-    code = cli.main(["bench", "--size", "32x18", "--frames", "1", "--json", str(path),
+    chosen = ["early-exit", "temporal-upscaling"]
+    code = cli.main(["bench", "--size", "32x18", "--frames", "1", "--json", str(path), "--rungs", ",".join(chosen),
                      "--out-dir", str(out), "--truth-spp", "2", "--truth-cache", str(tmp_path / "truth"), "--set", *SETS])
     assert code == 0
     printed = capsys.readouterr().out
     assert "rung" in printed and "speed-up" in printed and "PSNR" in printed
+    names = [bench.RUNG_NAMES[0], *chosen]
     for name in bench.RUNG_NAMES:
-        assert name in printed
+        assert (name in printed) == (name in names), name
+        assert (out / f"{name}.png").exists() == (name in names), name
+    for name in names:
         with Image.open(out / f"{name}.png") as img:
             assert img.size == (32, 18)
     rows = json.loads(path.read_text())
-    assert [row["rung"] for row in rows] == list(bench.RUNG_NAMES)
+    assert [row["rung"] for row in rows] == names
     for row in rows:
         assert set(row) == {"rung", "step_size", "ms", "speedup", "psnr_db", "truth_error"}
         assert row["truth_error"] >= 0.0  # measured against the truth (null without one)
@@ -131,6 +137,12 @@ def test_the_bench_command_prints_the_table_and_writes_json_and_images(tmp_path,
 def test_the_bench_refuses_no_timed_frames(capsys):
     assert cli.main(["bench", "--size", "8x8", "--frames", "0"]) == 2
     assert "--frames 0" in capsys.readouterr().err
+
+
+def test_a_rung_the_ladder_lacks_is_refused_in_one_line(capsys):
+    assert cli.main(["bench", "--size", "8x8", "--rungs", "early-exit,warp-drive"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("playground: --rungs warp-drive: no such rung; the rungs are reference, ") and "\n" not in err
 
 
 def test_the_truth_error_averages_each_rung_down_to_the_truths_size(monkeypatch):

@@ -19,6 +19,7 @@ from playground import GLSL_ROOT
 from playground import schema
 from playground.errors import PlaygroundError
 from playground.gpu.context import unbind
+from playground.probe import context
 from playground.schema import params_glsl
 from playground.gpu.programs import compile_program
 
@@ -82,9 +83,9 @@ class Luts:
 
 
 @pytest.fixture(scope="module")
-def single(ctx_session):
+def single():
     """The LUTs with the multiple-scattering LUT off: single scattering, which the numpy integral computes."""
-    return Luts(ctx_session, values_with(multiple_scattering_lut=False))
+    return Luts(context(), values_with(multiple_scattering_lut=False))
 
 
 def world_dir(azimuth_deg, elevation_deg):
@@ -205,10 +206,11 @@ def _camera_ray(cam, target, fov, uv):
 # ---- multiple scattering --------------------------------------------------------------------------------
 
 @pytest.fixture(scope="module")
-def multiple(ctx_session):
+def multiple():
     """The multiple-scattering LUT with the ground black and white."""
-    return {albedo: render_lut(ctx_session, "multiscattering_lut", values := values_with(ground_albedo=(albedo,) * 3),
-                               {"u_transmittanceLut": render_lut(ctx_session, "transmittance_lut", values)[0]})[1]
+    ctx = context()  # current again: a window or a CLI render in an earlier test file makes its own current
+    return {albedo: render_lut(ctx, "multiscattering_lut", values := values_with(ground_albedo=(albedo,) * 3),
+                               {"u_transmittanceLut": render_lut(ctx, "transmittance_lut", values)[0]})[1]
             for albedo in (0.0, 1.0)}
 
 

@@ -180,11 +180,19 @@ def _requirements(p: schema.Param) -> dict:
 _IMAGE_UNCHANGED = ("target_frame_ms", "height_bound", "ground_cull")
 
 
+#: the unchanged image of each base view, rendered once: most parameters share one (a frame is a function
+#: of its values and time alone, which test_wind_moves_the_clouds_with_time relies on too)
+_BASE_IMAGES: dict = {}
+
+
 @pytest.mark.parametrize("param", [p for p in schema.PARAMS if p.name != "view" and p.name not in _IMAGE_UNCHANGED],
                          ids=lambda p: p.name)
 def test_every_parameter_changes_the_image(param):
     base = fast_values(**{**_requirements(param), "max_steps": 160, "step_size": 180.0})
     changed = schema.override(base, {param.name: _changed_value(param)}, "test")
-    a = render(base, time=40.0)
+    key = repr(sorted(base.items()))
+    a = _BASE_IMAGES.get(key)
+    if a is None:
+        a = _BASE_IMAGES[key] = render(base, time=40.0)
     b = render(changed, time=40.0)
     assert not np.array_equal(a, b), f"{param.name}: {base[param.name]} -> {changed[param.name]} left the image unchanged"

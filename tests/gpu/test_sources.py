@@ -281,3 +281,21 @@ def test_failed_compiles_leave_no_gl_program_or_shader_behind(tmp_path, ctx):
     program, _ = compile_program(ctx, vert, good)  # names still hand out and work
     assert _live_gl_objects(ctx)[0] == before[0] + 1
     program.release()
+
+
+@pytest.mark.parametrize("directive, reported", [("#line 500", 500), ("#line 500 7", 500), ("  #  line 40 // renumbered", 40)])
+def test_a_files_own_line_directive_numbers_its_lines_in_that_file(tmp_path, directive, reported):
+    """An included file that renumbers itself (``#line 500``, as a generator of GLSL writes): the error two
+    lines after it is at line 501 of that file, as the driver numbers it, never at a line of the file
+    that includes it (the table used to map it to line 500 of the whole source: another file). The
+    lines after the include, in the including file, keep their own numbers."""
+    write(tmp_path, "lib/tone.glsl", f"float a() {{ return 1.0; }}\n{directive}\nfloat b() {{ return 2.0; }}\n"
+                                     "float broken() { return undefinedThing; }\n")
+    frag = write(tmp_path, "main.frag", '#version 330 core\n#include "lib/tone.glsl"\nout vec4 o;\n'
+                                        "void main() { o = vec4(a() + b() + alsoUndefined); }\n")
+    with pytest.raises(ShaderError) as err:
+        compile_program(context(), GLSL_ROOT / "common/fullscreen.vert", frag)
+    places = [(Path(d.path).name, d.line) for d in err.value.diagnostics if d.severity == "error"]
+    assert places[0] == ("tone.glsl", reported + 1), places
+    assert ("main.frag", 4) in places, places
+    assert "#line 500" not in expand(frag).text  # the driver's numbering stays the table's

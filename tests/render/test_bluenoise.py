@@ -245,7 +245,7 @@ def test_blue_noise_textures_cached(tmp_path, monkeypatch, textures):
     assert first.dtype == np.float32
     # Texture i is void_and_cluster with seed i.
     np.testing.assert_array_equal(first, textures)
-    files = list(tmp_path.glob("bluenoise-*.npy"))
+    files = list(tmp_path.glob("bluenoise-*.npz"))
     assert len(files) == 1
 
     # A second call must be served from disk: recomputing would now fail.

@@ -12,7 +12,7 @@ import pytest
 from playground import presets, schema
 from playground.render.noise import NoiseTextures
 from playground.probe import context, evaluate
-from helpers.render import fast_values, render
+from helpers.render import fast_values
 
 #: The cheap samples' bound, as the march computes it (render/clouds.frag's cheapDensity).
 BOUND = "densityBound(baseDensity(vec3(x, y, z), dimensionalProfile(vec3(x, y, z))), layerFraction(vec3(x, y, z)))"

@@ -15,7 +15,7 @@ from playground import GLSL_ROOT, cli, schema
 from playground.gpu.sources import expand
 from playground.render.sources import driver_source
 
-from helpers.render import fast_values, renderer
+from helpers.render import fast_values
 
 ENTRIES = sorted(p.relative_to(GLSL_ROOT).as_posix() for p in GLSL_ROOT.rglob("*") if p.suffix in (".frag", ".vert"))
 
@@ -78,11 +78,12 @@ def test_an_unknown_file_or_pass_is_refused_in_one_line(capsys):
     assert "\n" not in err
 
 
-def test_the_expansion_is_what_the_frame_compiles(ctx):
-    """The clouds and present passes' programs, as the renderer built them for a frame: the command's
-    expansion of each stage is the text their cache key expands to."""
+def test_the_expansion_is_what_the_frame_compiles(fresh):
+    """The clouds and present passes' programs, as a renderer of its own built them for one frame (a shared
+    one holds other tests' define sets too): the command's expansion of each stage is the text their cache
+    key expands to."""
     values = fast_values()
-    r = renderer()
+    r = fresh
     r.render(values, (32, 18))
     built = {}
     for vertex, fragment, defines in r.programs._entries:

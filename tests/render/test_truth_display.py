@@ -4,7 +4,6 @@ output, and a real-time frame that runs none of the truth's passes."""
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from playground.render.still import render_radiance
 from playground.render.path_tracer import LUMINANCE

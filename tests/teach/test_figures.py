@@ -18,7 +18,7 @@ import pytest
 from numpy.testing import assert_allclose
 from PIL import Image
 
-from playground import cli, schema
+from playground import cli
 from playground.errors import PlaygroundError
 from playground.teach.figures import FIGURES, NAMES, options, selected
 from playground.teach.figures import data

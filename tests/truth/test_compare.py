@@ -80,7 +80,7 @@ def test_the_light_march_leaves_the_truth_and_its_cache_alone():
     r.render({**values, **march}, (16, 9), frame=0)
     assert truth.samples == 1
     np.testing.assert_array_equal(r.read_float("resolved"), first)
-    assert truth_key(values, (16, 9), 4) == truth_key({**values, **march}, (16, 9), 4)
+    assert truth_key(r, values, (16, 9), 4) == truth_key(r, {**values, **march}, (16, 9), 4)
 
 
 def test_render_truth_writes_linear_radiance_npy(tmp_path):

@@ -6,7 +6,6 @@ Each test edits a copy of glsl/ that the window's passes compile from
 
 from __future__ import annotations
 
-import re
 import time
 
 import numpy as np

@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 
 from playground import schema
-from playground.world import weather
 from playground.render.renderer import Renderer
 
 SIZE = 32
@@ -175,8 +174,23 @@ def test_a_broken_painted_layer_is_refused_in_one_line(tmp_path):
 
     path = presets.save(tmp_path / "broken.toml", _values(), "")
     (tmp_path / "broken.paint.png").write_bytes(b"\x89PNG\r\n\x1a\nnot really")
-    with pytest.raises(PlaygroundError, match=r"broken\.paint\.png: not a readable PNG painted layer") as info:
+    with pytest.raises(PlaygroundError, match=r"broken\.paint\.png: not a readable image for the painted layer") as info:
         presets.paint_layer(path, SIZE)
     assert "\n" not in str(info.value)
     with pytest.raises(PlaygroundError, match="painted layer is 32x32; expected 64x64"):
         presets.paint_layer(presets.save(tmp_path / "small.toml", _values(), "", paint=np.full((32, 32, 4), 128, np.uint8)), 64)
+
+
+@pytest.mark.parametrize("side", [30000, 4096])  # past PIL's own bomb limit, and past the largest weather map only
+def test_a_painted_layer_the_size_of_a_bomb_is_refused_before_it_is_decoded(tmp_path, side):
+    from helpers.images import png_header_only
+    from playground import presets
+    from playground.errors import PlaygroundError
+
+    path = presets.save(tmp_path / "bomb.toml", _values(), "")
+    (tmp_path / "bomb.paint.png").write_bytes(png_header_only(side, side))
+    with pytest.raises(PlaygroundError) as info:
+        presets.paint_layer(path, SIZE)
+    text = str(info.value)
+    assert "\n" not in text and "bomb.paint.png: the painted layer is " in text and "at most 2048x2048 is read" in text
+    assert (f"{side}x{side}" in text) or (f"{side * side:,} pixels" in text), text
