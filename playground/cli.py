@@ -73,6 +73,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="render frames START to STOP-1 (as Python's range) of the wind's animation, "
                              "frame i at --time + i / --fps")
     render.add_argument("--fps", default="30", help="frames per second of the animation (default 30)")
+    render.add_argument("--resume", action="store_true",
+                        help="with --frames into numbered PNGs: keep the frames a killed run already wrote (each "
+                             "file is whole: written atomically) and render the rest")
     render.add_argument("--animate", action="append", metavar="NAME=FROM:TO",
                         help="move a number or vector parameter linearly over the frames (repeatable; "
                              "a vector's ends as x,y,z)")
@@ -134,6 +137,10 @@ def build_parser() -> argparse.ArgumentParser:
     _add_truth_cache(fit)
     fit.add_argument("--out", default="presets/fitted.toml", metavar="FILE",
                      help="the preset written: the first view's with the fitted values (default presets/fitted.toml)")
+    fit.add_argument("--log", metavar="FILE", help="the trials, one JSON line each as they are made (default "
+                     "out/fit/<the --out file's stem>.trials.jsonl)")
+    fit.add_argument("--resume", action="store_true", help="go on from the trials of a killed run of the same fit in "
+                     "--log: they are read back, not run again, and the result is the uninterrupted run's")
 
     sub.add_parser("presets", help="list the presets")
     params = sub.add_parser("params", help="list every parameter")

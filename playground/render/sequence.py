@@ -18,13 +18,15 @@ frame would be one noisy sample.
 from __future__ import annotations
 
 import argparse
+import glob
 import math
 import sys
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Iterator, Mapping, Sequence
 
 from .. import schema
-from .clip import STDOUT, VIDEO_SUFFIXES, open_sink
+from .clip import STDOUT, VIDEO_SUFFIXES, is_pattern, open_sink
 from ..errors import PlaygroundError
 from ..options import TIME_RANGE, parse_bounded, parse_seconds, parse_size, values_from_args
 
@@ -137,11 +139,15 @@ def render_sequence(args: argparse.Namespace) -> int:
     # A video plays at the wind's own speed: with a STEP, F / STEP of its frames per second.
     sink = open_sink(out, fps / numbers.step, size)
     try:
+        kept = written_frames(out, numbers, size) if getattr(args, "resume", False) else set()
         with headless_context(args.backend) as ctx:
             renderer = Renderer(ctx)
             try:
-                with tqdm(total=len(numbers), desc="render", unit="frame", file=sys.stderr, leave=False) as bar:
+                with tqdm(total=len(numbers), initial=len(kept), desc="render", unit="frame", file=sys.stderr,
+                          leave=False) as bar:
                     for number, time, frame in zip(numbers, times, values):
+                        if number in kept:
+                            continue
                         render_still(renderer, frame, size, time=time)  # converged: see the module's doc
                         sink.add(renderer.read(), number)
                         bar.update(1)
@@ -151,9 +157,33 @@ def render_sequence(args: argparse.Namespace) -> int:
     except BaseException:
         sink.abort()
         raise
-    print(f"wrote {written} ({size[0]}x{size[1]}, {fps:g} fps, view {base['view']})",
+    also = f"; {len(kept)} kept from before" if kept else ""
+    print(f"wrote {written} ({size[0]}x{size[1]}, {fps:g} fps, view {base['view']}{also})",
           file=sys.stderr if out == STDOUT else sys.stdout)
     return 0
+
+
+def written_frames(out: str, numbers: range, size: tuple[int, int]) -> set[int]:
+    """``--resume``: the frames of ``numbers`` already at ``out`` (a pattern of numbered PNGs), each a whole
+    PNG of ``size`` (a write is atomic, so a file there is whole; one of another size is rendered again).
+    The temporaries a killed write left beside them are removed."""
+    from PIL import Image
+
+    if not is_pattern(out) or out == STDOUT:
+        raise PlaygroundError(f"--resume: --out {out} is written whole in one go; resume works on numbered PNG files "
+                              "(e.g. out/frames/frame_%04d.png)")
+    kept = set()
+    for number in numbers:
+        path = Path(out % number)
+        for stale in path.parent.glob(f".{glob.escape(path.name)}.*.tmp"):
+            stale.unlink(missing_ok=True)
+        try:
+            with Image.open(path) as image:
+                if image.size == tuple(size):
+                    kept.add(number)
+        except (OSError, ValueError, SyntaxError):
+            continue  # missing or not a PNG: rendered again
+    return kept
 
 
 def needs_frames(args: argparse.Namespace) -> str | None:

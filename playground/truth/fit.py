@@ -27,6 +27,7 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from .. import presets, schema
+from .trials import TrialLog
 from .compare import (BLOCK, Row, _resolved, cached_truth_halves, format_table, march_values, real_time_terms,
                       require_cloud, rows, truth_cache_dir)
 
@@ -119,21 +120,34 @@ def nelder_mead(f: Callable[[np.ndarray], float], x0: Sequence[float], lo: Seque
 
 
 def fit(renderer, views: Sequence[View], start: Mapping[str, float], trials: int = 60,
-        report: Callable[[str], None] = lambda line: None) -> tuple[dict[str, float], float]:
+        report: Callable[[str], None] = lambda line: None, log: TrialLog | None = None) -> tuple[dict[str, float], float]:
     """The fitted parameters (fitted_names) and their objective: the mean square of the final RMSE over
-    the views."""
+    the views. With ``log``, each trial is kept as it is made, and a trial the log holds is not run again."""
     names = fitted_names(views[0].values)
     bounds = [(schema.BY_NAME[n].min, schema.BY_NAME[n].max) for n in names]
 
     def objective(x: np.ndarray) -> float:
         params = dict(zip(names, map(float, x)))
-        score = float(np.mean([final_error(v.rows(renderer, params)) ** 2 for v in views]))
-        report("  " + " ".join(f"{k}={v:.3f}" for k, v in params.items()) + f"  final {np.sqrt(score):.1%}")
-        return score
+
+        def run() -> float:
+            score = float(np.mean([final_error(v.rows(renderer, params)) ** 2 for v in views]))
+            report("  " + " ".join(f"{k}={v:.3f}" for k, v in params.items()) + f"  final {np.sqrt(score):.1%}")
+            return score
+
+        return run() if log is None else log.score(x, run)
 
     x, score = nelder_mead(objective, [start[n] for n in names], [b[0] for b in bounds], [b[1] for b in bounds],
                            trials=trials)
     return dict(zip(names, map(float, x))), score
+
+
+def search_key(renderer, views: Sequence[View], spp: int) -> dict:
+    """What a fit's trials are a function of: each view's truth (its key) and block, and the real-time
+    shaders that score a trial (not the number of trials: a longer search replays a shorter one's first)."""
+    from .compare import truth_key
+
+    return {"name": "fit", "views": [[v.name, truth_key(renderer, v.values, v.size, spp), v.block] for v in views],
+            "real_time": renderer.sources_hash(*(v.values for v in views))}
 
 
 def run_fit(args) -> int:
@@ -157,7 +171,11 @@ def run_fit(args) -> int:
             views.append(prepare_view(renderer, presets.read(ref).name, values_from_args(args), size, spp, cache, block))
         before = {v.name: v.rows(renderer, {}) for v in views}
         initial = {n: float(views[0].values[n]) for n in fitted_names(views[0].values)}
-        fitted, _ = fit(renderer, views, initial, trials, report=print)
+        log = TrialLog(Path(args.log) if args.log else Path("out/fit") / f"{Path(args.out).stem}.trials.jsonl",
+                       search_key(renderer, views, spp), resume=args.resume)
+        fitted, _ = fit(renderer, views, initial, trials, report=print, log=log)
+        if log.replayed:
+            print(f"resumed: {log.replayed} trials read back from {log.path}")
         after = {v.name: v.rows(renderer, fitted) for v in views}
         renderer.release()
     for v in views:

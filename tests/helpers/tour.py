@@ -1,6 +1,12 @@
-"""Chapter files written for a test, and a tiny tour of three chapters whose pictures differ."""
+"""Chapter files written for a test, a tiny tour of three chapters whose pictures differ, and a chapter's
+values read from its file with tomllib, apart from the tour's own loader."""
 
+import tomllib
 from pathlib import Path
+
+import pytest
+
+from playground import schema
 
 
 def write_chapter(folder: Path, name: str, text: str) -> Path:
@@ -20,3 +26,14 @@ def tiny_tour(folder: Path) -> Path:
                                                   "[params]\ncoverage = 0.8\nerosion = 0.2\n")
     write_chapter(folder, "3-map.toml", GOOD + '[params]\nview = "coverage"\ncoverage = 0.6\n')
     return folder
+
+
+def expected_values(path: Path) -> dict:
+    """A chapter's values from its file alone: the schema's defaults with its [params] over them."""
+    params = tomllib.loads(path.read_text())["params"]
+    return {**schema.defaults(), **{k: tuple(v) if isinstance(v, list) else v for k, v in params.items()}}
+
+
+def same_values(got: dict, want: dict) -> bool:
+    return all(got[k] == pytest.approx(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else got[k] == v
+               for k, v in want.items()) and set(got) == set(want)

@@ -268,3 +268,40 @@ def test_a_failed_render_leaves_no_video(capsys, tmp_path, monkeypatch):
     # The progress bar was drawn (on stderr, rewritten in place with carriage returns) and cleared.
     assert capsys.readouterr().err.split("\r")[-1].strip() == "playground: glsl/render/clouds.frag:1: planted failure"
     assert len(calls) == 2 and list(out.iterdir()) == []
+
+
+def test_a_killed_render_resumes_to_the_frames_of_an_uninterrupted_one(tmp_path, capsys):
+    """SIGKILL once the first frames are on disk, then ``--resume``: every frame equals the uninterrupted
+    run's bit for bit, the frames written before the kill are kept, and no temporary is left behind."""
+    import signal
+    import subprocess
+    import time
+
+    frames = ["--frames", "0:10", "--fps", "2"]
+    assert render(*frames, "--out", str(tmp_path / "whole" / "f_%02d.png")) == 0
+    out = tmp_path / "killed" / "f_%02d.png"
+    command = [sys.executable, "-m", "playground", "render", "--size", "x".join(map(str, SIZE)), "--set", *FAST_SET,
+               *frames, "--out", str(out)]
+    proc = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while proc.poll() is None and len(list(out.parent.glob("f_*.png"))) < 2 and time.monotonic() < deadline:
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    before = {p.name: p.stat().st_mtime_ns for p in out.parent.glob("f_*.png")}
+    assert 2 <= len(before) < 10, sorted(before)  # killed midway
+    (out.parent / ".f_09.png.abcd1234.tmp").write_bytes(b"\x89PNG cut short")  # a write the kill cut off
+    capsys.readouterr()
+    assert render(*frames, "--out", str(out), "--resume") == 0
+    assert f"; {len(before)} kept from before" in capsys.readouterr().out
+    for number in range(10):
+        whole = np.asarray(Image.open(tmp_path / "whole" / f"f_{number:02d}.png"))
+        np.testing.assert_array_equal(np.asarray(Image.open(out.parent / f"f_{number:02d}.png")), whole, str(number))
+    assert all((out.parent / name).stat().st_mtime_ns == t for name, t in before.items())  # kept, not rendered again
+    assert sorted(p.name for p in out.parent.iterdir()) == [f"f_{n:02d}.png" for n in range(10)]
+
+
+def test_resume_refuses_a_video_in_one_line(tmp_path, capsys):
+    assert render("--frames", "0:2", "--out", str(tmp_path / "clip.gif"), "--resume") == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("playground: --resume: --out ") and "numbered PNG files" in err and "\n" not in err

@@ -5,30 +5,18 @@ from the tour's own loader."""
 
 from __future__ import annotations
 
-import tomllib
-from pathlib import Path
-
 import numpy as np
 import pytest
 from PIL import Image
 
-from playground import cli, schema
+from playground import cli
 from playground.teach import tour
 from playground.errors import PlaygroundError
 from playground.files import display_path
 
-from helpers.tour import GOOD, tiny_tour, write_chapter
+from helpers.tour import GOOD, expected_values, same_values, tiny_tour, write_chapter
 
 
-def expected_values(path: Path) -> dict:
-    """A chapter's values from its file alone: the schema's defaults with its [params] over them."""
-    params = tomllib.loads(path.read_text())["params"]
-    return {**schema.defaults(), **{k: tuple(v) if isinstance(v, list) else v for k, v in params.items()}}
-
-
-def same_values(got: dict, want: dict) -> bool:
-    return all(got[k] == pytest.approx(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else got[k] == v
-               for k, v in want.items()) and set(got) == set(want)
 
 
 # -- the chapters ---------------------------------------------------------------------------------

@@ -4,27 +4,15 @@ chapter's animation sweeps its parameter."""
 
 from __future__ import annotations
 
-import tomllib
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 from playground import cli, schema
 from playground.teach import tour
 
-from helpers.tour import tiny_tour
+from helpers.tour import expected_values, same_values, tiny_tour
 
 
-def expected_values(path: Path) -> dict:
-    """A chapter's values from its file alone: the schema's defaults with its [params] over them."""
-    params = tomllib.loads(path.read_text())["params"]
-    return {**schema.defaults(), **{k: tuple(v) if isinstance(v, list) else v for k, v in params.items()}}
-
-
-def same_values(got: dict, want: dict) -> bool:
-    return all(got[k] == pytest.approx(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else got[k] == v
-               for k, v in want.items()) and set(got) == set(want)
 
 
 # -- the window -----------------------------------------------------------------------------------
