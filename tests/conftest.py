@@ -73,3 +73,21 @@ def probe(ctx: moderngl.Context) -> Callable[..., np.ndarray]:
         return evaluate(expression, ctx=ctx, **kwargs)
 
     return run
+
+
+#: The longest test files (their share of a cold run's time, measured with --durations=0), started first: under
+#: pytest-xdist's --dist loadfile a file runs whole on one process, and a long one dealt out last keeps the other
+#: process idle to the end.
+LONGEST_FIRST = ("glsl/test_model.py", "window/test_app.py", "window/test_hot_reload.py", "window/test_truth_readout.py",
+                 "glsl/test_environment.py", "window/test_tour.py", "bench/test_ladder.py", "window/test_faults.py",
+                 "test_example_project.py", "render/test_ground_cull.py", "render/test_ladder.py", "test_cli.py")
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    here = os.path.dirname(__file__)
+
+    def rank(item: pytest.Item) -> int:
+        name = os.path.relpath(str(item.path), here).replace(os.sep, "/")
+        return LONGEST_FIRST.index(name) if name in LONGEST_FIRST else len(LONGEST_FIRST)
+
+    items.sort(key=rank)  # stable: the order within a file, and of the other files, is kept

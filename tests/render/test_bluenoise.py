@@ -9,6 +9,7 @@ textures so that only the *arrangement* of the values differs.
 from __future__ import annotations
 
 import itertools
+import math
 
 import numpy as np
 import pytest
@@ -299,18 +300,15 @@ def best_rook_spread(n: int) -> float:
     def wrap(d: int) -> int:
         return min(abs(d), n - abs(d))
 
-    best = 0.0
+    best = 0  # squared, in whole cells: plain integers, one loop a pair (np.hypot on scalars took 17 s at n = 8)
     diagonals = (tuple(range(n)), tuple(range(n))[::-1])
+    pairs = [(a, b) for a in range(n) for b in range(a + 1, n)]
     for perm in itertools.permutations(range(n)):
         if n >= 3 and perm in diagonals:
             continue
-        closest = min(
-            np.hypot(wrap(a - b), wrap(perm[a] - perm[b]))
-            for a in range(n)
-            for b in range(a + 1, n)
-        )
+        closest = min(wrap(a - b) ** 2 + wrap(perm[a] - perm[b]) ** 2 for a, b in pairs)
         best = max(best, closest)
-    return best
+    return math.sqrt(best)
 
 
 @pytest.mark.parametrize("n", range(2, 9))
