@@ -124,8 +124,18 @@ def cached_entry(path: Path, key: Mapping, expect: Mapping[str, Expect],
     return arrays
 
 
+def array_entry(name: str, params: Mapping) -> tuple[Path, dict]:
+    """The path and the key of the generated-data entry of ``name`` made from ``params``."""
+    return cache_dir() / f"{cache_key(name, params)}.npz", {"name": name, **params}
+
+
+def read_array(name: str, params: Mapping, expect: Expect = Expect()) -> np.ndarray | None:
+    """The array of the entry ``params`` made before, or None (a miss: :func:`read_entry`)."""
+    found = read_entry(*array_entry(name, params), {"array": expect})
+    return None if found is None else found["array"]
+
+
 def cached_array(name: str, params: Mapping, compute: Callable[[], np.ndarray],
                  expect: Expect = Expect()) -> np.ndarray:
     """``compute()``, or the array the same ``params`` made before, from the generated-data cache."""
-    path = cache_dir() / f"{cache_key(name, params)}.npz"
-    return cached_entry(path, {"name": name, **params}, {"array": expect}, lambda: {"array": compute()})["array"]
+    return cached_entry(*array_entry(name, params), {"array": expect}, lambda: {"array": compute()})["array"]

@@ -4,7 +4,7 @@
 // cell and ending within MAJORANT_REACH cells of it: every texel of those cells, widened by one
 // texel (a filtered point mixes the texels around it). The map tiles, so the reach wraps.
 // The path tracer's majorant and the march's empty-space skipping read it (model/density_bound.glsl);
-// playground/render/majorant.py's coverage_majorant is its numpy statement.
+// The host's coverage_majorant (its majorant module) is its numpy statement.
 
 #include "params.glsl"
 

@@ -4,7 +4,7 @@
 
 #include "params.glsl"
 
-// The host computes the drift once a frame (playground/world/wind.py): u_windOffset.
+// The host computes the drift once a frame (its wind module): u_windOffset.
 vec3 windOffset() {
     return u_windOffset;
 }

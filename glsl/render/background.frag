@@ -1,6 +1,6 @@
 #version 330 core
 // The background pass: what lies behind the clouds, L0, per output pixel. A cached
-// pass (playground/render/frame.py): it runs again only when what it reads changes (the
+// pass (of the host's frame): it runs again only when what it reads changes (the
 // camera, the sun, the air, the ground, the shadow map), so that a still view pays
 // for the sky and the ground once, and the present pass (render/present.frag)
 // fetches it and composes the clouds over it.

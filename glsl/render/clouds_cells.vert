@@ -1,6 +1,6 @@
 #version 330 core
 // The clouds pass's geometry: its target in cells of CLOUD_CELL x CLOUD_CELL texels, a point of that size
-// each (playground/render/frame.py's CloudsPass draws one vertex a cell). With GROUND_CULL a cell is left out, its
+// each (the host's CloudsPass draws one vertex a cell). With GROUND_CULL a cell is left out, its
 // point moved off the target, where the rays through its corners, widened by a texel for the pixel jitter,
 // all meet the ground before the layer (model/layer.glsl's meetsGroundFirst; the rays through the cell lie
 // between its corners' in a cap that holds them all). The ray march would find nothing there: the pass

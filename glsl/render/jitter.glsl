@@ -24,7 +24,7 @@ uniform sampler2D u_blueNoiseTexture;  // rgb = b1, b2, b3 in (0, 1), tiling, on
 #endif
 
 // The centre of the render pixel this fragment marches: its own, or with temporal upscaling
-// (playground/render/upscale.py) this frame's pixel u_upscalePixel of the block the fragment stands for.
+// (the host's UpscalePass) this frame's pixel u_upscalePixel of the block the fragment stands for.
 vec2 renderPixel() {
 #if TEMPORAL_UPSCALE
     return vec2(blockOfTexel(ivec2(gl_FragCoord.xy))) * float(UPSCALE_BLOCK) + u_upscalePixel + 0.5;

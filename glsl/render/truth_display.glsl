@@ -11,7 +11,7 @@
 #include "params.glsl"
 
 uniform sampler2D u_truth;        // the truth: (mean in-scattered radiance, mean transmittance)
-uniform vec3 u_luminanceWeights;  // Rec. 709, from the host (playground/render/path_tracer.py LUMINANCE)
+uniform vec3 u_luminanceWeights;  // Rec. 709, from the host (the path tracer's LUMINANCE)
 
 const vec3 DIFFERENCE_BRIGHTER = vec3(1.0, 0.35, 0.1);  // the colour at +1
 const vec3 DIFFERENCE_DARKER = vec3(0.15, 0.45, 1.0);   // the colour at -1

@@ -1,5 +1,5 @@
 #version 330 core
-// The upscale pass of temporal upscaling (playground/render/upscale.py): the render-resolution
+// The upscale pass of temporal upscaling (the host's UpscalePass): the render-resolution
 // image from this frame's clouds pass, which marched one pixel of every
 // UPSCALE_BLOCK x UPSCALE_BLOCK block (u_upscalePixel), and the history (the last frame's
 // output of this pass):

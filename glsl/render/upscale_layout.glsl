@@ -1,4 +1,4 @@
-// Temporal upscaling's clouds target (playground/render/upscale.py's upscale_layout): one texel per 4x4 block
+// Temporal upscaling's clouds target (the host's upscale_layout): one texel per 4x4 block
 // of render pixels, its block columns in UPSCALE_COLUMN_GROUPS groups, column b in group
 // g = b mod groups at x = g * stride + b div groups, each group starting on a tile of its own. A
 // software rasteriser (llvmpipe) bins a pass into 64x64 tiles and runs each tile on one thread: the

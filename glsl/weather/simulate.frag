@@ -1,5 +1,5 @@
 #version 330 core
-// One step of the simulated weather (playground/world/weather.py, docs/weather.md): a column model per texel of
+// One step of the simulated weather (the host's SimulationPass, docs/weather.md): a column model per texel of
 // the tiling weather map, state = (vapour q_v, cloud water q_c, buoyancy b [K], 0).
 //
 //   advection   (q_v, q_c)(x) <- (q_v, q_c)(x - wind dt)     (semi-Lagrangian, bilinear, periodic)

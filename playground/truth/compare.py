@@ -159,7 +159,7 @@ def cached_truth_halves(renderer, values: Mapping[str, Any], size, spp: int, cac
     if cache_dir is None:
         return truth_halves(renderer, values, size, spp)
     key = truth_key(renderer, values, size, spp)
-    path = Path(cache_dir) / f"truth-{cache_key('truth', key).split('-', 1)[1]}.npz"
+    path = Path(cache_dir) / f"{cache_key('truth', key)}.npz"  # truth-HASH.npz
     image = Expect((int(size[1]), int(size[0]), 3), "float32")
     expect = {"cut": Expect((), None), **{f"{term}{k}": image for term in TERMS for k in (0, 1)}}
 

@@ -24,7 +24,7 @@ import moderngl
 import numpy as np
 
 from . import clock
-from ..cache import Expect, cache_dir, cache_key, cached_array, read_entry
+from ..cache import Expect, cached_array, read_array
 from ..errors import PlaygroundError
 from ..gpu.passes import Pass
 from ..gpu.sources import expand
@@ -215,13 +215,10 @@ class SimulationPass(Pass):
         return Expect((size, size, 4), "float32")
 
     def _load(self, values, bucket: int) -> np.ndarray | None:
-        params = self._cache_params(bucket)
-        path = cache_dir() / f"{cache_key('weather-state', params)}.npz"
-        found = read_entry(path, {"name": "weather-state", **params}, {"array": self._state_expect(values)})
-        if found is None:
-            return None
-        self._buckets[bucket] = found["array"]
-        return found["array"]
+        state = read_array("weather-state", self._cache_params(bucket), self._state_expect(values))
+        if state is not None:
+            self._buckets[bucket] = state
+        return state
 
     def _store(self, values, step: int) -> None:
         bucket = step // BUCKET_STEPS
