@@ -17,6 +17,13 @@ import pytest
 
 from playground.probe import context, evaluate
 
+# Mesa's llvmpipe compiles every shader through LLVM's optimisation passes; the suite's framebuffers are tiny (64x64
+# and below), so compiling is most of its time and running little of it. Without the passes (Mesa's GALLIVM_PERF=nopt)
+# the default frame compiles in two thirds of the time and renders the same pixels, and a cold run of the suite takes
+# half as long (benchmarks/compile_passes.py, docs/performance.md). Set before any context exists, in the workers too
+# and inherited by the subprocesses the CLI tests start; a value set outside is kept. Benchmarks never set it.
+os.environ.setdefault("GALLIVM_PERF", "nopt")
+
 # pytester runs pytest inside a test (the plugin's tests); the project's own suite runs with the
 # plugin loaded, as it is wherever the package is installed, so that its fixtures and hooks are
 # shown to leave this suite's alone (the entry point has the module's name: one plugin either way).
