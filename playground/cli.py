@@ -4,7 +4,8 @@
 ``playground run``           the live window (GLFW + Dear ImGui)
 ``playground render``        one frame, headless, to a PNG; with ``--frames``, an animation
                              (numbered PNGs, PNGs on standard output, or a video: playground/render/sequence.py)
-``playground tour``          the guided tour of the technique in the window; ``--render DIR`` writes its pictures
+``playground tour``          the guided tour of the technique in the window; ``--render DIR`` writes its pictures,
+                             ``--notebook FILE`` writes it as a Jupyter notebook
 ``playground bench``         the optimisation ladder, timed
 ``playground figures``       the talk's figures as PNG (the optional extra ``figures``)
 ``playground compare``       the real-time image against the path-traced truth, term by term
@@ -85,7 +86,10 @@ def build_parser() -> argparse.ArgumentParser:
     tour = sub.add_parser("tour", help="the guided tour of the technique: one chapter per term, Page Down for the next")
     tour.add_argument("path", nargs="?", metavar="FOLDER", help="a folder of chapter .toml files (default: tours/technique)")
     tour.add_argument("--render", metavar="DIR", help="write each chapter's picture headless to DIR/NN-slug.png and exit")
-    tour.add_argument("--size", help="window size (default 1280x720), or with --render the picture size (default 640x360)")
+    tour.add_argument("--notebook", metavar="FILE", help="write the tour as a Jupyter notebook (.ipynb): a markdown "
+                      "cell and a code cell with its scene and sliders a chapter (playground.notebook), and exit")
+    tour.add_argument("--size", help="window size (default 1280x720), or with --render or --notebook the picture size "
+                      "(default 640x360)")
     tour.add_argument("--backend", default="egl", help="headless OpenGL backend for --render: egl (default) or osmesa")
 
     bench = sub.add_parser("bench", help="time each rung of the optimisation ladder")
@@ -232,6 +236,16 @@ def cmd_tour(args) -> int:
     from .teach import tour
 
     chapters = tour.load(args.path or tour.DEFAULT_TOUR)  # every chapter checked before a window or a file
+    if args.render and args.notebook:
+        raise PlaygroundError("--render and --notebook: choose one")
+    if args.notebook:
+        from .teach.tour_notebook import write_notebook
+
+        if Path(args.notebook).suffix.lower() != ".ipynb":
+            raise PlaygroundError(f"--notebook {args.notebook}: the notebook must be an .ipynb file")
+        path = write_notebook(chapters, args.notebook, _size(args.size or "x".join(map(str, DEFAULT_SIZE))))
+        print(f"wrote {path} ({len(chapters)} chapters)")
+        return 0
     if args.render:
         size = _size(args.size or "x".join(map(str, DEFAULT_SIZE)))
         for path in tour.render_chapters(chapters, args.render, size, args.backend):

@@ -13,3 +13,7 @@ class PlaygroundError(Exception):
     def __str__(self) -> str:
         # Multi-line driver logs are folded so that the message stays one line.
         return " ".join(str(self.args[0]).split()) if self.args else ""
+
+    def _render_traceback_(self) -> list[str]:
+        """IPython's hook (a notebook, the IPython shell): the one line as the cell's whole traceback."""
+        return [f"{type(self).__name__}: {self}"]

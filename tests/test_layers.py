@@ -82,13 +82,15 @@ def test_the_circle_finder_finds_a_planted_circle():
 def test_the_contracts_hold():
     result = _lint(ROOT, ROOT)
     assert result.returncode == 0, result.stdout + result.stderr
-    assert "3 kept, 0 broken" in result.stdout, result.stdout
+    assert "4 kept, 0 broken" in result.stdout, result.stdout
 
 
 @pytest.mark.parametrize("module, planted", [
     ("render/still.py", "from ..window.app import App"),          # the renderer below the window
     ("gpu/passes.py", "from ..render.renderer import Renderer"),   # the GL helpers below the renderer
     ("world/weather.py", "import glfw"),                           # only the window touches GLFW
+    ("window/panel.py", "from ..notebook.scene import Scene"),     # the window and the notebook are siblings
+    ("teach/tour.py", "import ipywidgets"),                        # only the notebook touches the widgets
 ])
 def test_an_import_up_a_layer_breaks_the_contracts(tmp_path, module, planted):
     shutil.copytree(ROOT / "playground", tmp_path / "playground", ignore=shutil.ignore_patterns("__pycache__"))

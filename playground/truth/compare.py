@@ -37,7 +37,7 @@ import numpy as np
 
 from .. import presets
 from ..errors import PlaygroundError
-from ..files import atomic_write
+from ..files import atomic_write, png_bytes
 from ..render.path_tracer import LUMINANCE
 
 BLOCK = 16
@@ -223,28 +223,28 @@ def _display(radiance: np.ndarray, scale: float) -> np.ndarray:
     return (np.clip(radiance / scale, 0.0, 1.0) ** (1 / 2.2) * 255).astype(np.uint8)
 
 
-def save_pictures(images: dict, out_dir: Path, name: str) -> list[Path]:
-    """Per term: real-time | truth side by side, and their signed luminance difference (red: the
-    real-time image brighter, blue: darker, full colour at the largest difference, printed in the name)."""
-    import io
-
-    from PIL import Image
-
-    written = []
+def pictures(images: dict) -> dict[str, np.ndarray]:
+    """Per term, two uint8 pictures: ``TERM-side-by-side`` (real-time | truth, on the truth's scale) and
+    ``TERM-difference``, their signed luminance difference (red: the real-time image brighter, blue:
+    darker, full colour at the largest difference)."""
+    out = {}
     for term in TERMS:
         rt, tr = images[term]
         scale = max(float(np.percentile(luminance(tr), 99.5)), 1e-6)
-        side = np.concatenate([_display(rt, scale), _display(tr, scale)], axis=1)
+        out[f"{term}-side-by-side"] = np.concatenate([_display(rt, scale), _display(tr, scale)], axis=1)
         d = luminance(rt) - luminance(tr)
         span = max(float(np.abs(d).max()), 1e-9)
         diff = np.zeros(d.shape + (3,), np.uint8)
         diff[..., 0] = (np.clip(d / span, 0, 1) * 255).astype(np.uint8)
         diff[..., 2] = (np.clip(-d / span, 0, 1) * 255).astype(np.uint8)
-        for suffix, picture in ((f"{term}-side-by-side", side), (f"{term}-difference", diff)):
-            buffer = io.BytesIO()
-            Image.fromarray(picture).save(buffer, format="PNG")
-            written.append(atomic_write(out_dir / f"{name}-{suffix}.png", buffer.getvalue(), what=f"--out-dir {out_dir}"))
-    return written
+        out[f"{term}-difference"] = diff
+    return out
+
+
+def save_pictures(images: dict, out_dir: Path, name: str) -> list[Path]:
+    """:func:`pictures` as ``out_dir/NAME-TERM-side-by-side.png`` and ``NAME-TERM-difference.png``."""
+    return [atomic_write(out_dir / f"{name}-{suffix}.png", png_bytes(picture), what=f"--out-dir {out_dir}")
+            for suffix, picture in pictures(images).items()]
 
 
 def format_table(name: str, rows: list[Row]) -> str:

@@ -19,7 +19,8 @@ from ..schema import tidy
 from .host import WindowHost
 from .painter import draw_summary
 from .plots import Plots
-from .widgets import grouped, tooltip, widget_kind
+from ..schema.docs import grouped, tooltip
+from .widgets import widget_kind
 
 
 class Panel:

@@ -11,6 +11,7 @@ from numpy.testing import assert_allclose
 
 from playground import GLSL_ROOT
 from playground import schema
+from playground.schema import docs
 from playground import phase
 from playground.window import overlay, widgets
 from playground.gpu.sources import ShaderError
@@ -34,7 +35,7 @@ def test_every_parameter_gets_the_widget_of_its_type():
 
 
 def test_groups_follow_the_schema_and_hold_every_parameter_once():
-    groups = widgets.grouped()
+    groups = docs.grouped()
     assert [g for g, _ in groups] == [g for g in schema.GROUPS if any(p.group == g for p in schema.PARAMS)]
     names = [p.name for _, members in groups for p in members]
     assert sorted(names) == sorted(p.name for p in schema.PARAMS) and len(names) == len(set(names))
@@ -42,7 +43,7 @@ def test_groups_follow_the_schema_and_hold_every_parameter_once():
 
 def test_a_new_parameter_in_a_new_group_still_gets_a_widget():
     new = dataclasses.replace(schema.BY_NAME["coverage"], name="fog_density", group="haze")
-    groups = widgets.grouped(params=[*schema.PARAMS, new])
+    groups = docs.grouped(params=[*schema.PARAMS, new])
     assert groups[-1][0] == "haze" and [p.name for p in groups[-1][1]] == ["fog_density"]
 
 
@@ -53,15 +54,15 @@ def test_a_new_parameter_in_a_new_group_still_gets_a_widget():
     ("nothing-like-this", set()),
 ])
 def test_the_search_box_filters_by_name(query, want):
-    assert {p.name for _, members in widgets.grouped(query) for p in members} == want
+    assert {p.name for _, members in docs.grouped(query) for p in members} == want
 
 
 def test_the_tooltip_is_the_full_doc_with_range_and_default():
     p = schema.BY_NAME["ms_a"]
-    tip = widgets.tooltip(p)
+    tip = docs.tooltip(p)
     assert p.full_doc in tip and "Used only when ms_octaves is" in tip
     assert "range: 0 .. 1" in tip and "default: 0.45" in tip
-    assert "recompiles" in widgets.tooltip(schema.BY_NAME["phase_function"])
+    assert "recompiles" in docs.tooltip(schema.BY_NAME["phase_function"])
 
 
 def test_slider_values_are_tidied_to_the_shortest_float32_decimal():
