@@ -45,9 +45,11 @@ def _copy(source, target) -> None:
 
 
 def _environment() -> dict[str, str]:
-    """This process's environment less what would reach this checkout instead of the installed package."""
+    """This process's environment less what would reach this checkout instead of the installed package;
+    and pip told to install into the virtual environment even where the user's own setting (PIP_USER, a
+    pip.conf with ``user = true``: how a ``pip install --user`` user keeps it) says otherwise."""
     drop = ("PYTHONPATH", "CLOUD_PLAYGROUND_GLSL", "PYTEST_ADDOPTS", "PYTEST_PLUGINS", "VIRTUAL_ENV")
-    return {k: v for k, v in os.environ.items() if k not in drop}
+    return {**{k: v for k, v in os.environ.items() if k not in drop}, "PIP_USER": "0"}
 
 
 def _run(args, cwd, timeout=120) -> subprocess.CompletedProcess:

@@ -5,6 +5,7 @@ up a layer."""
 from __future__ import annotations
 
 import shutil
+import site
 import subprocess
 import sys
 
@@ -15,9 +16,13 @@ from playground import ROOT
 
 
 def _lint(cwd, pythonpath) -> subprocess.CompletedProcess:
+    """lint-imports over the package found first on ``pythonpath``, in an environment of its own; import-linter
+    from wherever this interpreter has it (its site-packages or the user's: PYTHONUSERBASE names the latter
+    without the rest of HOME)."""
     return subprocess.run([sys.executable, "-c", "import sys; from importlinter.cli import lint_imports; "
                            "sys.exit(lint_imports(config_filename='pyproject.toml', no_cache=True))"],
-                          cwd=cwd, env={"PYTHONPATH": str(pythonpath), "PATH": "/usr/bin:/bin"},
+                          cwd=cwd, env={"PYTHONPATH": str(pythonpath), "PATH": "/usr/bin:/bin",
+                                        "PYTHONUSERBASE": site.getuserbase()},
                           capture_output=True, text=True, timeout=120)
 
 
