@@ -64,6 +64,9 @@ def _selected(names: str | Sequence[str] | None) -> list[schema.Param]:
     if isinstance(names, str):
         if names in schema.GROUPS:
             return [p for p in schema.PARAMS if p.group == names]
+        if names not in schema.BY_NAME:
+            raise PlaygroundError(f"sliders: {schema.clip(names)!r} is neither a group ({', '.join(schema.GROUPS)}) "
+                                  "nor a parameter ('playground params' lists them)")
         names = [names]
     return [schema.lookup(n, "sliders") for n in names]
 

@@ -172,6 +172,8 @@ def test_widgets_come_from_the_schema_in_the_panels_groups():
         assert p.doc.split(".")[0] in widget.tooltip
     with pytest.raises(PlaygroundError, match="sliders: unknown parameter 'sun_direction'"):
         Sliders(Scene(size=SIZE), ["sun_direction"], schedule=FakeClock())
+    with pytest.raises(PlaygroundError, match="'lightning' is neither a group"):
+        Sliders(Scene(size=SIZE), "lightning", schedule=FakeClock())
 
 
 def test_a_front_end_snapping_a_value_to_the_step_changes_nothing():
