@@ -211,20 +211,6 @@ def test_views_side_by_side_are_the_views_pictures():
     assert np.array_equal(axes[0].get_images()[0].get_array(), single)
 
 
-def test_the_comparison_shows_compares_table_and_pictures():
-    from playground.truth.compare import TERMS
-
-    scene = Scene(size=COMPARE, **FAST)
-    shown = scene.compare(spp=2, block=8, cache=False)
-    html = shown._repr_html_()
-    assert [r.term for r in shown.rows] == list(TERMS)
-    for r in shown.rows:
-        assert f"<td>{r.term}</td><td>{r.rmse:.1%}</td>" in html and np.isfinite(r.rmse)
-    assert html.count("<img ") == 2 * len(TERMS) and "<table>" in html
-    side = shown.pictures["final-side-by-side"]
-    assert side.shape == (COMPARE[1], 2 * COMPARE[0], 3)
-
-
 def test_animate_renders_the_frames_of_render_frames(tmp_path, run_cli):
     scene = Scene(size=(32, 18), **FAST)
     shown = scene.animate(frames=3, fps=10, video="gif", coverage=(0.3, 0.7))
@@ -262,17 +248,45 @@ def with_parameters(path: Path):
     return nb
 
 
-def errors(nb) -> list[str]:
+def errors(nb, skip: str = "") -> list[str]:
+    """The errors the notebook's code cells showed (those tagged ``skip`` left out)."""
     return [f"{c.id}: {o.get('ename')}: {o.get('evalue')}" for c in nb.cells if c.cell_type == "code"
-            for o in c.outputs if o.output_type == "error"]
+            and skip not in c.metadata.get("tags", []) for o in c.outputs if o.output_type == "error"]
+
+
+#: Cells a test appends to the last example it runs, so that the kernel checks share its kernel (a kernel's
+#: start, its context and its first compiles are seconds on a CPU): they run after every cell of the
+#: notebook, which has asserted nothing of them.
+KERNEL_CHECKS = [
+    "Scene(coverage=2)",
+    f"check = Scene(size={SIZE}, base_noise_size=32, detail_noise_size=16, weather_size=64)\n"
+    "sliders = check.sliders(['coverage'], rest_s=0.2)\nsliders",
+    "import asyncio\nsliders.controls['coverage'].value = 0.3\nprint(sliders.history)\nawait asyncio.sleep(1.0)\n"
+    "print(sliders.history)",
+]
+_RUNS: dict[str, object] = {}
+
+
+def executed(name: str):
+    """The example notebook run in a kernel (once a process), with KERNEL_CHECKS after the droplets' cells."""
+    if name not in _RUNS:
+        nb = with_parameters(EXAMPLES / name)
+        if name == "droplets.ipynb":
+            nb.cells += [nbformat.v4.new_code_cell(source, metadata={"tags": ["check"]}) for source in KERNEL_CHECKS]
+        _RUNS[name] = execute(nb)
+    return _RUNS[name]
+
+
+def html_of(cell) -> str:
+    return "".join(o["data"].get("text/html", "") for o in cell.outputs if "data" in o)
 
 
 @pytest.mark.parametrize("name", sorted(p.name for p in EXAMPLES.glob("*.ipynb")))
 def test_every_example_notebook_runs_top_to_bottom(name, tmp_path):
     from playground.teach import tour
 
-    nb = execute(with_parameters(EXAMPLES / name))
-    assert not errors(nb), errors(nb)
+    nb = executed(name)
+    assert not errors(nb, skip="check"), errors(nb, skip="check")
     tagged = lambda tag: [c for c in nb.cells if tag in c.metadata.get("tags", [])]  # noqa: E731
     assert tagged("picture")
     for cell in tagged("picture"):
@@ -280,7 +294,7 @@ def test_every_example_notebook_runs_top_to_bottom(name, tmp_path):
     for cell in tagged("figure"):
         assert len(pngs(cell)) == 1 and min(pngs(cell)[0].shape[:2]) > 100, cell.id
     for cell in tagged("comparison"):
-        html = "".join(o["data"].get("text/html", "") for o in cell.outputs if "data" in o)
+        html = html_of(cell)
         assert "<table>" in html and html.count("<img ") == 8, cell.id
     if name == "tour.ipynb":  # each chapter's picture is playground tour --render's
         chapters = tour.load()
@@ -292,6 +306,21 @@ def test_every_example_notebook_runs_top_to_bottom(name, tmp_path):
             assert np.abs(shown.astype(int) - decode(path.read_bytes()).astype(int)).max() <= 1, chapter.title
 
 
+def test_the_comparison_in_a_notebook_is_compares_table_and_pictures():
+    """The droplets notebook's comparison: a row per term with finite figures, and per term real-time | truth
+    (twice the width) and the difference, at the size asked for."""
+    import re
+
+    from playground.truth.compare import TERMS
+
+    (cell,) = [c for c in executed("droplets.ipynb").cells if "comparison" in c.metadata.get("tags", [])]
+    html = html_of(cell)
+    rows = re.findall(r"<tr><td>(\w+)</td><td>(-?[\d.]+)%</td><td>([+-][\d.]+)%</td>", html)
+    assert [r[0] for r in rows] == list(TERMS) and all(np.isfinite(float(r[1])) for r in rows), html[:400]
+    shapes = [decode(base64.b64decode(m)).shape for m in re.findall(r'src="data:image/png;base64,([^"]+)"', html)]
+    assert shapes == [(COMPARE[1], 2 * COMPARE[0], 3), (COMPARE[1], COMPARE[0], 3)] * len(TERMS)
+
+
 def test_the_example_tour_is_what_tour_notebook_writes(tmp_path, run_cli):
     out = tmp_path / "tour.ipynb"
     run_cli("tour", "--notebook", str(out))
@@ -300,23 +329,11 @@ def test_the_example_tour_is_what_tour_notebook_writes(tmp_path, run_cli):
 
 
 def test_in_a_kernel_a_refusal_is_one_line_the_kernel_lives_and_sliders_rest_on_its_loop():
-    cells = [
-        "from playground.notebook import Scene",
-        "Scene(coverage=2)",
-        f"scene = Scene(size={SIZE}, base_noise_size=32, detail_noise_size=16, weather_size=64)\n"
-        "sliders = scene.sliders(['coverage'], rest_s=0.2)\nsliders",
-        "import asyncio\nsliders.controls['coverage'].value = 0.3\nprint(sliders.history)\nawait asyncio.sleep(1.0)\n"
-        "print(sliders.history)",
-        "scene.phase_plot()",
-    ]
-    nb = nbformat.v4.new_notebook()
-    nb.cells = [nbformat.v4.new_code_cell(source) for source in cells]
-    execute(nb)
-    (refusal,) = nb.cells[1].outputs
+    cells = [c for c in executed("droplets.ipynb").cells if "check" in c.metadata.get("tags", [])]
+    (refusal,) = cells[0].outputs
     assert refusal.output_type == "error"
     assert refusal.traceback == ["PlaygroundError: Scene: coverage=2: out of range; allowed 0 .. 1"]
-    assert [p.shape for p in pngs(nb.cells[2])] == [(SIZE[1], SIZE[0], 3)]
-    text = "".join(o.get("text", "") for o in nb.cells[3].outputs)
+    assert [p.shape for p in pngs(cells[1])] == [(SIZE[1], SIZE[0], 3)]  # the kernel lived on
+    text = "".join(o.get("text", "") for o in cells[2].outputs)
     preview = (12, 7)
     assert text.split("\n")[:2] == [str([SIZE, preview]), str([SIZE, preview, SIZE])], text
-    assert len(pngs(nb.cells[4])) == 1  # a returned matplotlib figure, shown inline
