@@ -8,7 +8,7 @@
 
 A picture is what ``playground render --preset NAME --set ...`` writes for the same values and size: the
 still view's whole temporal window (:func:`playground.render.still.render_still`), through a
-:class:`~playground.render.renderer.Renderer` on the process's shared headless EGL context.
+:class:`~playground.render.renderer.Renderer` that every scene of the process shares, on its headless EGL context.
 """
 
 from __future__ import annotations
@@ -26,6 +26,11 @@ from .sizes import check_size
 
 #: the truth's cache folder in a notebook: the playground's cache (``playground.cache``), not the notebook's folder
 TRUTH_CACHE = "truth"
+#: the process's one renderer, and the painted layer last set on it (by identity)
+_shared = None
+_painted = None
+
+
 class Scene:
     """A view of the clouds: a preset (the default preset when None) with ``values`` over it, at ``size``.
 
@@ -56,7 +61,6 @@ class Scene:
         self.time = parse_seconds("time", str(time), TIME_RANGE)
         self._values = schema.override(base, values, "Scene")
         self._layer = layer(self._values)
-        self._renderer = None
 
     # -- values ----------------------------------------------------------------------------------
     @property
@@ -86,15 +90,20 @@ class Scene:
     # -- pictures --------------------------------------------------------------------------------
     @property
     def renderer(self):
-        """The scene's renderer, made on first use on the shared headless context."""
+        """The renderer every scene of this process shares, on the shared headless context (made on first
+        use), with this scene's painted layer: one set of noise volumes, look-up tables and programs however
+        many scenes a notebook makes, as ``playground tour --render`` renders every chapter with one."""
+        global _shared, _painted
         from ..probe import context
         from ..render.renderer import Renderer
 
-        ctx = context()  # current again: another scene's or a window's context may be
-        if self._renderer is None:
-            self._renderer = Renderer(ctx)
-            self._renderer.set_paint(self._layer)
-        return self._renderer
+        ctx = context()  # current again: a window's context may be
+        if _shared is None:
+            _shared, _painted = Renderer(ctx), None
+        if _painted is not self._layer:  # a change of layer marks the weather map for remaking: only on a change
+            _shared.set_paint(self._layer)
+            _painted = self._layer
+        return _shared
 
     def _size(self, size: Sequence[int] | None) -> tuple[int, int]:
         return self.size if size is None else check_size(tuple(size), "size")
@@ -121,11 +130,13 @@ class Scene:
     def _repr_png_(self) -> bytes:
         return self.png()
 
-    def release(self) -> None:
-        """Free the renderer's GL objects (a new one is made if the scene renders again)."""
-        if self._renderer is not None:
-            self._renderer.release()
-            self._renderer = None
+    @staticmethod
+    def release() -> None:
+        """Free the shared renderer's GL objects (the next picture makes a new one)."""
+        global _shared, _painted
+        if _shared is not None:
+            _shared.release()
+            _shared, _painted = None, None
 
     # -- figures ---------------------------------------------------------------------------------
     def views(self, names: Sequence[str] = ("single", "multiple", "ambient", "final"),
