@@ -13,15 +13,12 @@ from typing import Any, Mapping
 import moderngl
 
 from ..gpu.passes import Pass
+from ..schema import CLOUD_CELL, MAX_TAA_FRAMES
 from .frame import Frame, FrameHost
 from .light_volume import light_volume_defines
 from .majorant import SKIP_MAJORANT
 from .upscale import upscale_defines, upscaling
 
-#: Most frames of the temporal window (``taa_frames``); resolve.frag holds as many slots.
-MAX_TAA_FRAMES = 8
-#: Texels a side of a cell of the clouds pass's geometry (render/clouds_cells.vert).
-CLOUD_CELL = 8
 #: The views in which the clouds pass writes, for a ray that meets no layer, (0, 0, 0, 1) and the depth
 #: max_distance, what its target is cleared to where it leaves cells out (CloudsPass.ground_cull).
 GROUND_CULL_VIEWS = ("final", "single", "multiple", "ambient", "cloud-light", "aerial")

@@ -13,10 +13,7 @@ from typing import Any, Mapping
 
 
 from ..gpu.passes import CLOUD_MODEL_INPUTS, Pass
-from ..schema import light_volume_warp
-
-#: Slices through the layer's height, from its base to its top (packed side by side in one texture).
-LIGHT_VOLUME_SLICES = 8
+from ..schema import LIGHT_VOLUME_SLICES, light_volume_warp
 
 
 def light_volume_defines() -> dict[str, int]:

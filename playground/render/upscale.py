@@ -24,17 +24,13 @@ from typing import Any, Mapping
 import moderngl
 
 from ..gpu.passes import Pass
+from ..schema import UPSCALE_BLOCK, UPSCALE_COLUMN_GROUPS
 from .frame import FrameHost
 
-
-#: Render pixels per side of the block of which one pixel is marched per frame.
-UPSCALE_BLOCK = 4
 #: The block's pixel (index x + 4 y) marched in each frame of the 16-frame cycle: the 4x4 Bayer
 #: order, so that every 2, 4 and 8 consecutive frames spread their pixels evenly over the block.
 UPSCALE_ORDER = (0, 10, 8, 2, 5, 15, 13, 7, 1, 11, 9, 3, 4, 14, 12, 6)
 CYCLE = UPSCALE_BLOCK * UPSCALE_BLOCK
-#: Groups of block columns of the upscaling's clouds target, each starting on a tile of its own (below).
-UPSCALE_COLUMN_GROUPS = 2
 #: The side of the tiles a software rasteriser (Mesa's llvmpipe) bins a pass into and hands its threads:
 #: a pass within one tile runs on one thread.
 RASTER_TILE = 64

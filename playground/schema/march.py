@@ -8,6 +8,13 @@ from .param import Param, param
 SPACE_SKIPPING_CELL = 4
 #: The render modes that run the path tracer (playground/render/path_tracer.py).
 TRACED_MODES = ("path-traced", "split", "difference")
+#: Most frames of the temporal window (``taa_frames``'s maximum, below); render/resolve.frag holds as many slots.
+MAX_TAA_FRAMES = 8
+#: Texels a side of a cell of the clouds pass's geometry (render/clouds_cells.vert).
+CLOUD_CELL = 8
+#: Slices of the light volume through the layer's height, from its base to its top (packed side by side in one
+#: texture; lighting/light_volume.glsl).
+LIGHT_VOLUME_SLICES = 8
 
 PARAMS: tuple[Param, ...] = (
     # -- Ray march -------------------------------------------------------------------------------
@@ -75,7 +82,8 @@ PARAMS: tuple[Param, ...] = (
        0.0, 0.05),
     param("taa_frames", "int", 4, "march",
        "Unified temporal anti-aliasing: frames N of the sliding window, each weighted 1/N; frame k samples "
-       "N-rooks cell k of the pixel and sub-segment k of each step (1: no temporal anti-aliasing).", 1, 8, kind="host"),
+       "N-rooks cell k of the pixel and sub-segment k of each step (1: no temporal anti-aliasing).", 1, MAX_TAA_FRAMES,
+       kind="host"),
     param("blue_noise", "bool", True, "march",
        "Blue-noise jitter: b1, b2 offset the sample inside the pixel, b3 inside each segment "
        "(off: the centres of the N-rooks cell and of the sub-segment)."),

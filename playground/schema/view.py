@@ -8,6 +8,11 @@ from .param import Param, param
 #: with no sky behind: what the path tracer computes (the bench's error against the truth reads it).
 VIEWS = ("final", "coverage", "type", "profile", "density", "transmittance", "single", "multiple", "ambient",
          "cloud-light", "atmosphere", "aerial", "shadow", "ground")
+#: Render pixels per side of the block of which temporal upscaling marches one pixel a frame (render/upscale.frag).
+UPSCALE_BLOCK = 4
+#: Groups of block columns of the upscaling's clouds target, each starting on a raster tile of its own
+#: (playground/render/upscale.py, render/upscale_layout.glsl).
+UPSCALE_COLUMN_GROUPS = 2
 #: Output pixels per clouds-pass pixel, along each side, for each ``render_scale`` (and ``table_scale``).
 RENDER_SCALES = {"full": 1, "half": 2, "quarter": 4}
 
