@@ -159,17 +159,22 @@ def test_a_slider_shows_a_preview_at_once_and_the_full_picture_once_it_rests():
 def test_widgets_come_from_the_schema_in_the_panels_groups():
     import ipywidgets as w
 
-    sliders = Sliders(Scene(size=SIZE, **FAST), "lighting", schedule=FakeClock())
-    lighting = [p for p in schema.PARAMS if p.group == "lighting"]
-    assert list(sliders.controls) == [p.name for p in lighting]
-    for p in lighting:
-        widget = sliders.controls[p.name]
-        if p.type == "float" and p.min is not None:
-            assert isinstance(widget, w.FloatLogSlider if p.log else w.FloatSlider)
-            low, high = (10 ** widget.min, 10 ** widget.max) if p.log else (widget.min, widget.max)
-            assert (low, high) == pytest.approx((p.min, p.max))
-            assert widget.value == pytest.approx(p.default)
-        assert p.doc.split(".")[0] in widget.tooltip
+    scene = Scene(size=SIZE, **FAST)
+    logs = 0
+    for group in ("lighting", "march"):  # the march holds logarithmic sliders (step_size, max_distance)
+        sliders = Sliders(scene, group, schedule=FakeClock())
+        members = [p for p in schema.PARAMS if p.group == group]
+        assert list(sliders.controls) == [p.name for p in members]
+        for p in members:
+            widget = sliders.controls[p.name]
+            if p.type == "float" and p.min is not None:
+                assert isinstance(widget, w.FloatLogSlider if p.log else w.FloatSlider), p.name
+                low, high = (10 ** widget.min, 10 ** widget.max) if p.log else (widget.min, widget.max)
+                assert (low, high) == pytest.approx((p.min, p.max))
+                assert widget.value == pytest.approx(scene.values[p.name], rel=1e-6)
+                logs += p.log
+            assert p.doc.split(".")[0] in widget.tooltip
+    assert logs >= 2
     with pytest.raises(PlaygroundError, match="sliders: unknown parameter 'sun_direction'"):
         Sliders(Scene(size=SIZE), ["sun_direction"], schedule=FakeClock())
     with pytest.raises(PlaygroundError, match="'lightning' is neither a group"):
