@@ -108,12 +108,15 @@ class Scene:
     def _size(self, size: Sequence[int] | None) -> tuple[int, int]:
         return self.size if size is None else check_size(tuple(size), "size")
 
-    def image(self, size: Sequence[int] | None = None, *, values: Mapping[str, Any] | None = None) -> np.ndarray:
-        """The tone-mapped picture, (height, width, 3) uint8, top row first: ``playground render``'s PNG."""
+    def image(self, size: Sequence[int] | None = None, *, values: Mapping[str, Any] | None = None,
+              time: float | None = None) -> np.ndarray:
+        """The tone-mapped picture, (height, width, 3) uint8, top row first: ``playground render``'s PNG
+        (of other ``values`` or at another ``time`` where given)."""
         from ..render.still import render_still
 
         renderer = self.renderer
-        render_still(renderer, self._values if values is None else values, self._size(size), time=self.time)
+        render_still(renderer, self._values if values is None else values, self._size(size),
+                     time=self.time if time is None else time)
         return renderer.read()
 
     def linear(self, view: str = "final", size: Sequence[int] | None = None) -> np.ndarray:

@@ -90,7 +90,7 @@ def animation(scene, frames: int, fps: float, size: tuple[int, int], video: str,
     """Render and encode :meth:`Scene.animate`'s frames through the clip sinks of ``render --frames``."""
     from ..options import parse_count
     from ..render.clip import open_sink, video_available
-    from ..render.sequence import Animation as Ramp
+    from ..render.sequence import animation as ramp
     from ..render.sequence import frame_times, frame_values, parse_fps
     from .. import schema
 
@@ -102,12 +102,9 @@ def animation(scene, frames: int, fps: float, size: tuple[int, int], video: str,
     kind = ("mp4" if video_available() and even else "gif") if video == "auto" else video
     moves = []
     for name, ends in ramps.items():
-        param = schema.lookup(name, "animate")
-        if param.type in ("bool", "choice"):
-            raise PlaygroundError(f"animate: {param.name} is a {param.type}; only numbers and vectors move linearly")
         if not (isinstance(ends, (tuple, list)) and len(ends) == 2):
-            raise PlaygroundError(f"animate: {param.name}={schema.clip(repr(ends))}: expected (from, to)")
-        moves.append(Ramp(param, *(param.coerce(end, "animate") for end in ends)))
+            raise PlaygroundError(f"animate: {schema.clip(name)}={schema.clip(repr(ends))}: expected (from, to)")
+        moves.append(ramp(name, *ends, "animate"))
     numbers = range(frames)
     values = frame_values(scene.values, moves, numbers, "animate")
     times = frame_times(scene.time, numbers, fps)
@@ -116,17 +113,10 @@ def animation(scene, frames: int, fps: float, size: tuple[int, int], video: str,
         sink = open_sink(str(path), fps, size, what="animate")
         try:
             for number, (at, t) in enumerate(zip(values, times)):
-                sink.add(_frame(scene, at, size, t), number)
+                sink.add(scene.image(size, values=at, time=t), number)
         except BaseException:
             sink.abort()
             raise
         sink.close()
         data = path.read_bytes()
     return Animation(data, "image/gif" if kind == "gif" else "video/mp4", size, frames, fps)
-
-
-def _frame(scene, values: Mapping[str, Any], size: tuple[int, int], time: float) -> np.ndarray:
-    from ..render.still import render_still
-
-    render_still(scene.renderer, values, size, time=time)
-    return scene.renderer.read()

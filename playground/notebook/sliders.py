@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import asyncio
 import base64
+import math
 from typing import Any, Callable, Protocol, Sequence
 
 from .. import schema
@@ -49,12 +50,7 @@ def event_loop_scheduler(delay_s: float, callback: Callable[[], None]) -> Handle
     try:
         loop = asyncio.get_running_loop()
     except RuntimeError:
-        try:
-            loop = asyncio.get_event_loop_policy().get_event_loop()
-        except RuntimeError:
-            return _Now(callback)
-        if not loop.is_running():
-            return _Now(callback)
+        return _Now(callback)
     return loop.call_later(delay_s, callback)
 
 
@@ -99,8 +95,6 @@ def _number(p: schema.Param, label: str, value: float, tip: str, style, layout):
     if p.min is None or p.max is None:
         return w.FloatText(value=float(value), description=label, tooltip=tip, style=style)
     if p.log and p.min > 0:
-        import math
-
         return w.FloatLogSlider(value=float(value), base=10, min=math.log10(p.min), max=math.log10(p.max),
                                 step=0.01, description=label, tooltip=tip, style=style, layout=layout)
     step = (p.max - p.min) / 1000.0
@@ -120,8 +114,6 @@ def _snapped(widget, value: float, held: float) -> bool:
     import ipywidgets as w
 
     if isinstance(widget, w.FloatLogSlider):
-        import math
-
         if value <= 0 or held <= 0:
             return False
         return abs(math.log(value, widget.base) - math.log(held, widget.base)) <= 0.5001 * widget.step

@@ -73,16 +73,21 @@ class Animation:
         return round(value) if self.param.type == "int" else value
 
 
+def animation(name: str, start: Any, end: Any, where: str = "--animate") -> Animation:
+    """``name`` moved from ``start`` to ``end``, both checked against the schema: a number or a vector."""
+    param = schema.lookup(name, where)
+    if param.type in ("bool", "choice"):
+        raise PlaygroundError(f"{where}: {param.name} is a {param.type}; only numbers and vectors move linearly")
+    return Animation(param, param.coerce(start, where), param.coerce(end, where))
+
+
 def parse_animation(item: str, where: str = "--animate") -> Animation:
     """``NAME=FROM:TO``, both ends checked against the schema (a vector's ends as ``x,y,z``)."""
     name, sep, span = item.partition("=")
     ends = span.split(":")
     if not sep or not name.strip() or len(ends) != 2:
         raise PlaygroundError(f"{where} {schema.clip(item)}: expected NAME=FROM:TO, e.g. coverage=0.2:0.8")
-    param = schema.lookup(name.strip(), where)
-    if param.type in ("bool", "choice"):
-        raise PlaygroundError(f"{where}: {param.name} is a {param.type}; only numbers and vectors move linearly")
-    return Animation(param, *(param.coerce(end.strip(), where) for end in ends))
+    return animation(name.strip(), ends[0].strip(), ends[1].strip(), where)
 
 
 def parse_animations(items: Sequence[str], where: str = "--animate") -> list[Animation]:
