@@ -18,11 +18,11 @@ import moderngl
 from ..gpu.passes import CLOUD_MODEL_INPUTS, Pass, Size
 from ..schema import RENDER_SCALES
 from ..world.weather import SimulationPass
-from .clouds import CloudsPass, ResolvePass
+from .cloud_passes import CloudsPass, ResolvePass
 from .light_volume import light_volume_on, light_volume_pass
 from .majorant import SKIP_MAJORANT, TRUTH_MAJORANT
 from .path_tracer import path_traced, traces, truth_passes
-from .present import PresentPass, shows_background, upsampled
+from .present_pass import PresentPass, shows_background, upsampled
 from .upscale import UpscalePass, upscaling
 
 #: Full-resolution sizes of the view's atmosphere tables, divided by ``table_scale`` (RENDER_SCALES).

@@ -1,4 +1,4 @@
-"""The clouds pass's cells (glsl/render/clouds_cells.vert, playground/render/clouds.py): a cell whose
+"""The clouds pass's cells (glsl/render/clouds_cells.vert, playground/render/cloud_passes.py): a cell whose
 rays all meet the ground before the layer is left out, and the target, cleared first, holds there what
 the march writes for such a ray. The reference is the same pass drawn as one full-screen triangle, every
 texel marched."""
@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from playground.render import clouds as clouds_pass
+from playground.render import cloud_passes as clouds_pass
 from playground import schema
 from playground.gpu.passes import Pass
 from playground.render.renderer import Renderer
