@@ -20,8 +20,12 @@ from __future__ import annotations
 import bisect
 import codecs
 import math
+import os
 import re
-from dataclasses import dataclass
+import stat
+import threading
+from collections import OrderedDict
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable, Mapping
 
@@ -106,8 +110,8 @@ class _Frame:
     offset: int = 0
 
 
-def _read(path: Path, chain: list[str]) -> str:
-    """A shader file's text: a leading UTF-8 byte order mark is dropped (editors on Windows
+def _read(path: Path, chain: list[str], read: dict[str, bytes] | None = None) -> str:
+    """A shader file's text (its bytes recorded in ``read`` by path): a leading UTF-8 byte order mark is dropped (editors on Windows
     write one, and the compiler would take it for a stray token), a NUL byte is refused at its
     line (the driver would cut the source there and report a missing main() instead)."""
     where = display_path(path)
@@ -115,6 +119,8 @@ def _read(path: Path, chain: list[str]) -> str:
         data = path.read_bytes()
     except OSError as exc:
         raise IncludeError(f"{where}: cannot read ({exc.strerror}){_chain_text(chain)}") from None
+    if read is not None:
+        read[str(path)] = data
     start = len(codecs.BOM_UTF8) if data.startswith(codecs.BOM_UTF8) else 0
     nul = data.find(b"\0", start)
     if nul >= 0:
@@ -160,10 +166,81 @@ def expand(
         when the march's step count changes.
     """
     root, virtual, defines = Path(path).resolve(), dict(virtual or {}), dict(defines or {})
+    roots = tuple(Path(r).resolve() for r in roots)
     if only_read and defines:
-        names = read_names(_Expander(root, roots, virtual, {}).run().text)
+        names = _expansion(root, roots, virtual, {}).names()
         defines = {name: value for name, value in defines.items() if name in names}
-    return _Expander(root, roots, virtual, defines).run()
+    return _expansion(root, roots, virtual, defines).expanded
+
+
+@dataclass
+class _Reads:
+    """What one expansion read: every file's bytes, and every include candidate it looked at with
+    the file it resolved to (None where it was not a file)."""
+
+    files: dict[str, bytes] = field(default_factory=dict)
+    #: (candidate path, (device, inode) of the file it named, or None where it named no file)
+    probes: list[tuple[str, tuple[int, int] | None]] = field(default_factory=list)
+
+    def unchanged(self) -> bool:
+        """True while every candidate names the same file (or still none) and every file read holds the
+        same bytes. A file is known by its device and inode, which ``os.stat`` reads through any link."""
+        for candidate, found in self.probes:
+            if _identity(candidate) != found:
+                return False
+        for path, data in self.files.items():
+            try:
+                with open(path, "rb") as fh:
+                    if fh.read() != data:
+                        return False
+            except OSError:
+                return False
+        return True
+
+
+@dataclass
+class _Made:
+    expanded: Expanded
+    reads: _Reads
+    _names: set[str] | None = None
+
+    def names(self) -> set[str]:
+        if self._names is None:
+            self._names = read_names(self.expanded.text)
+        return self._names
+
+
+#: Expansions made in this process, by what they were asked for (the root, the roots, the virtual files'
+#: texts, the defines). One is served again only while what it read is unchanged (:meth:`_Reads.unchanged`:
+#: the same bytes in every file, every include resolving to the same file), so an edit or a new file that
+#: shadows an include expands anew; reading the files back costs a small part of expanding them. Every
+#: renderer and window of a process compiles the same passes: the expander's line-by-line work is done once.
+_MADE: OrderedDict[tuple, _Made] = OrderedDict()
+_MADE_LIMIT = 512
+#: a larger expansion (a generated million-line include) is made each time rather than held
+_MADE_TEXT_LIMIT = 1 << 22
+_MADE_LOCK = threading.Lock()
+
+
+def _expansion(root: Path, roots: tuple[Path, ...], virtual: dict, defines: dict) -> _Made:
+    key = (str(root), tuple(map(str, roots)), tuple(sorted(virtual.items())),
+           tuple((name, _define_value(value)) for name, value in defines.items()))
+    with _MADE_LOCK:
+        made = _MADE.get(key)
+    if made is not None and made.reads.unchanged():
+        with _MADE_LOCK:
+            if key in _MADE:
+                _MADE.move_to_end(key)
+        return made
+    expander = _Expander(root, roots, virtual, defines)
+    made = _Made(expander.run(), expander.reads)
+    if len(made.expanded.text) > _MADE_TEXT_LIMIT:
+        return made
+    with _MADE_LOCK:
+        _MADE[key] = made
+        while len(_MADE) > _MADE_LIMIT:
+            _MADE.popitem(last=False)
+    return made
 
 
 _TOKEN = re.compile(r"[A-Za-z_]\w*")
@@ -206,11 +283,12 @@ class _Expander:
         self.done: set[str] = set()
         self.stack: list[_Frame] = []
         self.chain: list[str] = []  # the keys of the stack, for messages and cycles
+        self.reads = _Reads()
 
     def run(self) -> Expanded:
         key = str(self.root)
         self.done.add(key)
-        lines = _read(self.root, [key]).splitlines()
+        lines = _read(self.root, [key], self.reads.files).splitlines()
         first = next((i for i, line in enumerate(lines) if line.strip()), None)
         version, version_line = GLSL_VERSION, None
         if first is not None and _VERSION.match(lines[first]):
@@ -270,7 +348,7 @@ class _Expander:
             self._emit(frame.sid, number + frame.offset, line)
             return
         name = m.group(1)
-        target = _resolve(name, frame.here, self.search, self.virtual)
+        target = _resolve(name, frame.here, self.search, self.virtual, self.reads.probes)
         where = f"{display_path(frame.key)}:{number}"
         if target is None:
             raise IncludeError(f'{where}: cannot find include "{name}"{_chain_text(self.chain)}')
@@ -283,7 +361,7 @@ class _Expander:
             return
         self.done.add(tkey)
         if isinstance(target, Path):
-            self._enter(tkey, _read(target, self.chain + [tkey]).splitlines(), target.parent)
+            self._enter(tkey, _read(target, self.chain + [tkey], self.reads.files).splitlines(), target.parent)
         else:
             self._enter(tkey, self.virtual[name].splitlines(), None)
 
@@ -294,11 +372,27 @@ def _define_value(value: object) -> str:
     return str(value)
 
 
-def _resolve(name: str, here: Path | None, search: list[Path], virtual: Mapping[str, str]):
+def _identity(path: Path | str) -> tuple[int, int] | None:
+    """(device, inode) of the regular file at ``path`` (through links), or None."""
+    try:
+        st = os.stat(path)
+    except (OSError, ValueError):
+        return None
+    return (st.st_dev, st.st_ino) if stat.S_ISREG(st.st_mode) else None
+
+
+def _resolve(name: str, here: Path | None, search: list[Path], virtual: Mapping[str, str],
+             probes: list[tuple[str, tuple[int, int] | None]] | None = None):
+    """The file an include names (the first candidate that is a file), else the virtual file's name, else None;
+    each candidate looked at is recorded in ``probes`` with what it resolved to."""
     for folder in ([here] if here is not None else []) + search:
         candidate = (folder / name).resolve()
         if candidate.is_file():
+            if probes is not None:
+                probes.append((str(folder / name), _identity(candidate)))
             return candidate
+        if probes is not None:
+            probes.append((str(folder / name), None))
     return name if name in virtual else None
 
 

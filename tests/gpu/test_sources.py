@@ -299,3 +299,46 @@ def test_a_files_own_line_directive_numbers_its_lines_in_that_file(tmp_path, dir
     assert places[0] == ("tone.glsl", reported + 1), places
     assert ("main.frag", 4) in places, places
     assert "#line 500" not in expand(frag).text  # the driver's numbering stays the table's
+
+
+def test_an_expansion_is_made_anew_after_any_change_to_what_it_read(tmp_path):
+    """Expansions are held for the process and served again only while every file they read holds the
+    same bytes and every include names the same file: an edit that keeps the size and the time, a new
+    file that shadows an include in an earlier root, a file replaced by another and a removed one are
+    all seen."""
+    import os
+
+    lib, extra = tmp_path / "lib", tmp_path / "extra"
+    write(lib, "value.glsl", "float value() { return 1.0; }\n")
+    root = write(tmp_path, "main.frag", '#include "value.glsl"\nout vec4 o;\nvoid main() { o = vec4(value()); }\n')
+    extra.mkdir()
+
+    def body() -> str:
+        return expand(root, roots=[extra, lib]).text
+
+    assert "return 1.0;" in body()
+    assert body() == body()
+    # Same size, same modification time: only the bytes tell.
+    included = lib / "value.glsl"
+    before = os.stat(included)
+    included.write_text("float value() { return 2.0; }\n")
+    os.utime(included, ns=(before.st_atime_ns, before.st_mtime_ns))
+    assert os.stat(included).st_size == before.st_size
+    assert "return 2.0;" in body()
+    # A file of the same name in a root searched first now wins.
+    write(extra, "value.glsl", "float value() { return 3.0; }\n")
+    assert "return 3.0;" in body()
+    # Replaced by another file (a rename over it, as editors save), then removed.
+    replacement = write(tmp_path, "new.glsl", "float value() { return 4.0; }\n")
+    os.replace(replacement, extra / "value.glsl")
+    assert "return 4.0;" in body()
+    (extra / "value.glsl").unlink()
+    assert "return 2.0;" in body()
+    included.unlink()
+    with pytest.raises(IncludeError, match='cannot find include "value.glsl"'):
+        body()
+    # The defines a source reads are inserted; one it does not read leaves the same text.
+    write(lib, "value.glsl", "float value() { return float(STEPS); }\n")
+    assert "#define STEPS 4" in expand(root, roots=[lib], defines={"STEPS": 4, "UNREAD": 1}, only_read=True).text
+    write(lib, "value.glsl", "float value() { return 5.0; }\n")
+    assert "#define" not in expand(root, roots=[lib], defines={"STEPS": 4, "UNREAD": 1}, only_read=True).text
