@@ -10,6 +10,7 @@
 ``playground figures``       the talk's figures as PNG (the optional extra ``figures``)
 ``playground compare``       the real-time image against the path-traced truth, term by term
 ``playground fit``           the octaves' a, b, c fitted to the truth; writes a preset
+``playground truth-set``     the truth of scenes drawn from a distribution, on a Dask cluster (playground/truth/truth_set.py)
 ``playground presets``       the presets, one line each
 ``playground params``        every parameter of the schema
 ``playground shader --expand FILE``  the source the driver compiles for a shader: includes, params.glsl, defines
@@ -146,6 +147,19 @@ def build_parser() -> argparse.ArgumentParser:
     fit.add_argument("--resume", action="store_true", help="go on from the trials of a killed run of the same fit in "
                      "--log: they are read back, not run again, and the result is the uninterrupted run's")
 
+    from .truth.truth_set import DEFAULT_SIZE as DEFAULT_TRUTH_SET_SIZE, DEFAULT_SPP as DEFAULT_TRUTH_SET_SPP
+
+    tset = sub.add_parser("truth-set", help="trace the truth of scenes drawn from a distribution, on a Dask cluster")
+    tset.add_argument("--scenes", required=True, metavar="N", help="how many scenes to draw")
+    tset.add_argument("--seed", default="0", metavar="S", help="the set's seed (default 0)")
+    tset.add_argument("--out", required=True, metavar="DIR", help="the set's folder: manifest.json and truth/")
+    tset.add_argument("--size", default=DEFAULT_TRUTH_SET_SIZE, help=f"render size WxH (default {DEFAULT_TRUTH_SET_SIZE})")
+    tset.add_argument("--spp", default=DEFAULT_TRUTH_SET_SPP, help=f"the truth's samples per pixel (default {DEFAULT_TRUTH_SET_SPP})")
+    tset.add_argument("--workers", metavar="N", help="worker processes of the local cluster (default: one a core)")
+    tset.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler (tcp://HOST:8786) instead of a local cluster")
+    tset.add_argument("--serial", action="store_true", help="trace in this process, without Dask")
+    tset.add_argument("--backend", default="egl", help="headless OpenGL backend: egl (default) or osmesa")
+
     sub.add_parser("presets", help="list the presets")
     params = sub.add_parser("params", help="list every parameter")
     params.add_argument("--markdown", action="store_true", help="as a Markdown table")
@@ -271,6 +285,12 @@ def cmd_fit(args) -> int:
     return run_fit(args)
 
 
+def cmd_truth_set(args) -> int:
+    from .truth.truth_set import run_truth_set
+
+    return run_truth_set(args)
+
+
 def cmd_bench(args) -> int:
     from .bench.ladder import run_bench
 
@@ -306,7 +326,7 @@ def _dispatch(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
             args = parser.parse_args(["render", "--out", "out/playground.png"])
             print("playground: no display, so rendering headless instead (see 'playground render --help')", file=sys.stderr)
             return cmd_render(args)
-        return globals()[f"cmd_{args.command}"](args)
+        return globals()[f"cmd_{args.command.replace('-', '_')}"](args)
     except PlaygroundError as exc:
         return _refuse(exc)
     except BrokenPipeError:

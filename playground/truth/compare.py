@@ -150,26 +150,38 @@ def truth_cache_dir(text: str) -> Path | None:
     return Path(text) if text else None
 
 
+def truth_entry(renderer, values: Mapping[str, Any], size, spp: int, cache_dir: Path):
+    """Where a view's truth is kept in ``cache_dir`` (``truth-HASH.npz``), the key it is kept under
+    (:func:`truth_key`) and what its arrays must be: the two halves of each term and the share cut short."""
+    from ..cache import Expect, cache_key
+
+    key = truth_key(renderer, values, size, spp)
+    image = Expect((int(size[1]), int(size[0]), 3), "float32")
+    expect = {"cut": Expect((), None), **{f"{term}{k}": image for term in TERMS for k in (0, 1)}}
+    return Path(cache_dir) / f"{cache_key('truth', key)}.npz", key, expect
+
+
+def truth_arrays(halves: Mapping[str, tuple], cut: float) -> dict[str, np.ndarray]:
+    """truth_halves' result as the arrays of its cache entry."""
+    return {"cut": np.float64(cut), **{f"{term}{k}": np.asarray(halves[term][k], np.float32)
+                                       for term in TERMS for k in (0, 1)}}
+
+
+def entry_halves(data: Mapping[str, np.ndarray]) -> tuple[dict[str, tuple], float]:
+    """A cache entry's arrays as truth_halves' result."""
+    return {term: (data[f"{term}0"], data[f"{term}1"]) for term in TERMS}, float(data["cut"])
+
+
 def cached_truth_halves(renderer, values: Mapping[str, Any], size, spp: int, cache_dir: Path | None):
     """truth_halves, read from ``cache_dir/truth-KEY.npz`` where an earlier run left it under the same
     key (:func:`truth_key`), or written there: the fit's trials and a second march then trace nothing.
     An entry that is cut short, of another key or shape, or not finite is traced again (playground.cache)."""
-    from ..cache import Expect, cache_key, cached_entry
+    from ..cache import cached_entry
 
     if cache_dir is None:
         return truth_halves(renderer, values, size, spp)
-    key = truth_key(renderer, values, size, spp)
-    path = Path(cache_dir) / f"{cache_key('truth', key)}.npz"  # truth-HASH.npz
-    image = Expect((int(size[1]), int(size[0]), 3), "float32")
-    expect = {"cut": Expect((), None), **{f"{term}{k}": image for term in TERMS for k in (0, 1)}}
-
-    def trace() -> dict:
-        halves, cut = truth_halves(renderer, values, size, spp)
-        return {"cut": np.float64(cut), **{f"{term}{k}": np.asarray(halves[term][k], np.float32)
-                                           for term in TERMS for k in (0, 1)}}
-
-    data = cached_entry(path, key, expect, trace)
-    return {term: (data[f"{term}0"], data[f"{term}1"]) for term in TERMS}, float(data["cut"])
+    path, key, expect = truth_entry(renderer, values, size, spp, cache_dir)
+    return entry_halves(cached_entry(path, key, expect, lambda: truth_arrays(*truth_halves(renderer, values, size, spp))))
 
 
 def real_time_terms(renderer, values: Mapping[str, Any], size) -> dict[str, np.ndarray]:
