@@ -106,6 +106,8 @@ def build_parser() -> argparse.ArgumentParser:
                        help="samples per pixel of the path-traced truth each rung is measured against, traced at a "
                             "quarter of each side (default 64; 0: no truth column)")
     _add_truth_cache(bench)
+    bench.add_argument("--resume", action="store_true", help="go on from what a killed run of the same bench left in "
+                       "--out-dir (its timed rounds and converged images, in bench.log.jsonl and resume/)")
 
     figures = sub.add_parser("figures", help="draw the talk's figures from the project's own code, as PNG")
     figures.add_argument("--out", default=str(DEFAULT_OUT), metavar="DIR", help=f"folder for NAME.png (default {DEFAULT_OUT})")

@@ -246,7 +246,8 @@ def time_frame(renderer, values: Mapping[str, Any], size: tuple[int, int], frame
 def run_ladder(ctx, values: Mapping[str, Any], size: tuple[int, int], frames: int = 5,
                progress: Callable[[str], None] | None = None, truth_spp: int = 0,
                truth_cache: Path | None = None, warm_up_again_ms: float | None = None,
-               fast_frame_ms: float | None = None, only: Sequence[str] | None = None) -> list[RungResult]:
+               fast_frame_ms: float | None = None, only: Sequence[str] | None = None,
+               log=None) -> list[RungResult]:
     """Time every rung and measure its converged image against the reference's (and, with
     ``truth_spp``, its clouds' light against the path-traced truth).
 
@@ -258,7 +259,8 @@ def run_ladder(ctx, values: Mapping[str, Any], size: tuple[int, int], frames: in
     untimed one of its own, so that it finds the caches as the frame before it left them, not as
     the rung before it did. Last, each rung renders a whole window (N frames): its converged image.
     ``warm_up_again_ms`` and ``fast_frame_ms`` default to WARM_UP_AGAIN_MS and FAST_FRAME_MS; ``only``
-    keeps those rungs and the reference (:func:`ladder`).
+    keeps those rungs and the reference (:func:`ladder`). ``log`` (a :class:`playground.bench.log.BenchLog`)
+    keeps each timed round and each converged image as they are made, and gives back those it holds.
     """
     from ..render.renderer import Renderer
 
@@ -280,35 +282,52 @@ def run_ladder(ctx, values: Mapping[str, Any], size: tuple[int, int], frames: in
         tick(rungs[i][0].name)
         return result
 
+    done = {k: t for k, t in (log.rounds if log is not None else {}).items() if k < frames and len(t) == len(rungs)}
     try:
+        renderers.extend(Renderer(ctx, measure=True) for _ in rungs)
         fast = []
-        for i in range(len(rungs)):
-            renderers.append(Renderer(ctx, measure=True))
+        for i in range(len(rungs) if len(done) < frames else 0):  # a warm-up only for rounds still to time
             wall, _ = one(i)  # it compiles the rung's programs (llvmpipe: at their first draw)
             if wall < warm_up_again_ms:
                 wall, _ = one(i)
             fast.append(wall < fast_frame_ms)
             if fast[i]:
                 one(i)
-        for _ in range(frames):
+        for number in range(frames):
+            if number in done:
+                for i in range(len(rungs)):
+                    timed[i].append(done[number][i])
+                continue
             for i in range(len(rungs)):
                 if fast[i]:
                     one(i)  # untimed: the caches back from the rung before
                 timed[i].append(one(i))
+            if log is not None:
+                log.add_round(number, [timed[i][-1] for i in range(len(rungs))])
         results = []
         for i, (rung, rung_values) in enumerate(rungs):
-            renderers[i].reset_history()
-            for _ in range(frames_to_converge(rung_values)):
-                one(i)
             wall_ms = statistics.median(w for w, _ in timed[i])
             query_ms = statistics.median(q for _, q in timed[i])
-            results.append(RungResult(rung, rung_values, query_ms if use_queries else wall_ms, wall_ms, query_ms,
-                                      renderers[i].read()))
-            if truth_spp:
+            kept = log.image(rung.name, bool(truth_spp)) if log is not None else None
+            if kept is None:
+                # A window from frame 0: the image is the same however many frames the warm-up took.
                 renderers[i].reset_history()
+                counts[i] = 0
                 for _ in range(frames_to_converge(rung_values)):
-                    one(i, {"view": "cloud-light"})
-                results[-1].cloud_light = renderers[i].read_float("resolved")
+                    one(i)
+                image, light = renderers[i].read(), None
+                if truth_spp:
+                    renderers[i].reset_history()
+                    counts[i] = 0
+                    for _ in range(frames_to_converge(rung_values)):
+                        one(i, {"view": "cloud-light"})
+                    light = renderers[i].read_float("resolved")
+                if log is not None:
+                    log.add_image(rung.name, image, light)
+            else:
+                image, light = kept
+            results.append(RungResult(rung, rung_values, query_ms if use_queries else wall_ms, wall_ms, query_ms,
+                                      image, cloud_light=light))
         if truth_spp:
             measure_truth(renderers[0], results, size, truth_spp, truth_cache)
     finally:
@@ -387,6 +406,25 @@ def describe(ctx, values: Mapping[str, Any], size: tuple[int, int], preset: str)
             f"view: max_distance {distance:g} m{capped}, max_steps {steps}; time per frame: {clock}\n")
 
 
+def bench_log(ctx, values: Mapping[str, Any], size: tuple[int, int], frames: int, truth_spp: int,
+              only: Sequence[str] | None, out_dir: Path, resume: bool):
+    """The run's log in ``out_dir`` (playground/bench/log.py), keyed by everything its results depend on;
+    with ``resume``, what a killed run of the same bench left there (its temporaries removed)."""
+    from ..files import remove_stale_temporaries
+    from ..render.passes import default_passes
+    from ..render.sources import sources_hash
+    from .log import BenchLog
+
+    rungs = ladder(values, only)
+    key = {"name": "bench", "rungs": [[r.name, v] for r, v in rungs], "size": list(size), "frames": frames,
+           "truth_spp": truth_spp, "shaders": sources_hash(default_passes(), [v for _, v in rungs]),
+           "renderer": str(ctx.info.get("GL_RENDERER", ""))}
+    if resume:
+        for folder in (out_dir, out_dir / "resume"):
+            remove_stale_temporaries(folder, max_age_s=0.0)  # a write the kill cut short
+    return BenchLog(out_dir, json.loads(json.dumps(key, default=str)), resume)
+
+
 def run_bench(args) -> int:
     """``playground bench``: print the ladder's table; write the JSON and each rung's image."""
     from tqdm import tqdm
@@ -418,8 +456,9 @@ def run_bench(args) -> int:
                 bar.set_description(name)
                 bar.update(1)
 
+            log = bench_log(ctx, values, size, frames, truth_spp, only, out_dir, args.resume)
             results = run_ladder(ctx, values, size, frames, progress, truth_spp, truth_cache_dir(args.truth_cache),
-                                 only=only)
+                                 only=only, log=log)
 
     sys.stdout.write(table(results))
     if truth_spp:

@@ -175,3 +175,46 @@ def test_the_truth_error_averages_each_rung_down_to_the_truths_size(monkeypatch)
     y = truth @ np.array([0.2126, 0.7152, 0.0722], np.float32)
     b = y[:18, :30].reshape(6, 3, 10, 3).mean(axis=(1, 3))
     assert results[2].truth_error == pytest.approx(0.2 * np.sqrt(np.mean(b ** 2)) / b.mean(), rel=1e-4)
+
+
+def test_a_killed_bench_resumes_to_the_uninterrupted_results(tmp_path):
+    """SIGKILL once two timed rounds are logged, then ``--resume``: the rounds from before the kill are read
+    back (not timed again), the converged images and the errors against the reference and the truth equal an
+    uninterrupted run's, and no temporary is left. (Timings are not results a rerun can equal: the resumed
+    run's are those its log holds plus those it timed itself.)
+
+    Planted: the log written but never read (--resume ignored): the rounds are timed again, and the
+    check that the first logged rounds are kept fails."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    common = ["bench", "--size", "48x27", "--frames", "30", "--rungs", "early-exit,temporal-aa", "--truth-spp", "2",
+              "--truth-cache", str(tmp_path / "truth"), "--set", *SETS]
+    assert cli.main([*common, "--json", str(tmp_path / "whole.json"), "--out-dir", str(tmp_path / "whole")]) == 0
+    out = tmp_path / "killed"
+    log = out / "bench.log.jsonl"
+    proc = subprocess.Popen([sys.executable, "-m", "playground", *common, "--json", str(tmp_path / "killed.json"),
+                             "--out-dir", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while proc.poll() is None and time.monotonic() < deadline and (
+            not log.exists() or len(log.read_text().splitlines()) < 3):
+        time.sleep(0.005)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    before = [json.loads(line) for line in log.read_text().splitlines()[1:] if line.endswith("}")]
+    rounds = [item for item in before if "round" in item]
+    assert 2 <= len(rounds) < 30 and not (tmp_path / "killed.json").exists(), len(rounds)  # killed midway
+    (out / ".early-exit.png.abcd1234.tmp").write_bytes(b"\x89PNG cut short")  # a write the kill cut off
+    assert cli.main([*common, "--json", str(tmp_path / "killed.json"), "--out-dir", str(out), "--resume"]) == 0
+    after = [json.loads(line) for line in log.read_text().splitlines()[1:]]
+    assert after[:len(rounds)] == rounds  # kept, not timed again
+    assert sorted(item["round"] for item in after if "round" in item) == list(range(30))
+    whole, resumed = json.loads((tmp_path / "whole.json").read_text()), json.loads((tmp_path / "killed.json").read_text())
+    for a, b in zip(whole, resumed, strict=True):
+        assert (a["rung"], a["psnr_db"], a["truth_error"]) == (b["rung"], b["psnr_db"], b["truth_error"])
+    for name in ("reference", "early-exit", "temporal-aa"):
+        np.testing.assert_array_equal(np.asarray(Image.open(out / f"{name}.png")),
+                                      np.asarray(Image.open(tmp_path / "whole" / f"{name}.png")), name)
+    assert [p for p in out.rglob("*") if p.name.endswith(".tmp")] == []
