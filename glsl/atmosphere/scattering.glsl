@@ -3,9 +3,14 @@
 // perspective, multiple-scattering and sky-ambient passes.
 //
 //   L = sum_i T_i S_i dt (1 - exp(-sigma_t dt)) / (sigma_t dt),   T_{i+1} = T_i exp(-sigma_t dt)
-//   S = V(x) T_sun(x) (sigma_s,R p_R(mu) + sigma_s,M p_M(mu)) + (sigma_s,R + sigma_s,M) psi_ms(x)
+//   S = V(x) T_sun(x) (sigma_s,R p_R(mu) + sigma_s,M p_M(mu)) + (sigma_s,R + sigma_s,M) psi_ms(x) D(x)
 //   (+ T_end T_sun T_clouds albedo / pi max(0, n.l) where the ray ends on the ground,
 //    T_clouds from the cloud shadow map)
+//
+// Shadowed (SCATTER_SHADOWED), V is the clouds' transmittance toward the sun (sun_visibility.glsl) and D
+// the diffuse transmittance of the clouds above x (cloud_transmittance.glsl, of the shadow map's optical
+// depth): under a deck the air's multiply scattered light is the little the deck lets through, not the
+// clear sky's (without D, the air beneath an overcast deck glowed blue toward the horizon). Unshadowed, 1.
 //
 // Steps are quadratically spaced (t_i = t_max (i / N)^2, sampled at their
 // midpoints): denser near the start, where a ray leaving the camera meets the
@@ -22,6 +27,7 @@
 #include "multiscattering.glsl"
 #include "sun_visibility.glsl"
 #include "../lighting/integration.glsl"
+#include "../lighting/cloud_transmittance.glsl"
 
 struct Scattering {
     vec3 radiance;       // in-scattered radiance per unit E
@@ -61,9 +67,10 @@ Scattering integrateScattering(vec3 o, vec3 d, float tMax, vec3 sunDir, int step
         float h = altitude(p);
         Medium m = sampleMedium(h);
         vec3 scattering = m.rayleighScattering + m.mieScattering;
-        vec3 sun = transmittanceToSun(p, sunDir) * (has(flags, SCATTER_SHADOWED) ? sunVisibility(p) : 1.0);
+        vec2 visible = has(flags, SCATTER_SHADOWED) ? airVisibility(p) : vec2(1.0);  // (V, D)
+        vec3 sun = transmittanceToSun(p, sunDir) * visible.x;
         vec3 source = sun * (m.rayleighScattering * phaseR + m.mieScattering * phaseM);
-        if (has(flags, SCATTER_MULTIPLE)) source += scattering * multipleScattering(h, dot(upAt(p), sunDir));
+        if (has(flags, SCATTER_MULTIPLE)) source += scattering * multipleScattering(h, dot(upAt(p), sunDir)) * visible.y;
         vec3 weight = s.transmittance * dt * oneMinusExpOverX(m.extinction * dt);
         s.radiance += weight * source;
         s.transfer += weight * scattering;

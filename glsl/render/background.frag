@@ -27,6 +27,7 @@
 #include "../lighting/ground.glsl"
 #include "../atmosphere/background.glsl"
 #include "../atmosphere/aerial_perspective.glsl"
+#include "../atmosphere/sun_visibility.glsl"
 
 out vec4 o_color;
 
@@ -44,6 +45,9 @@ vec4 airTo(vec2 uv, float d) {
 // volume, its table (with light shafts); beyond it, the whole ray to the ground: its light from the
 // sky-view table (which integrates down to the ground) and its transmittance as the ratio of two
 // upward rays' in the transmittance table (Bruneton 2017), blended over the volume's last fifth.
+// The sky-view table knows no clouds: with light shafts its light is taken times the clouds' diffuse
+// visibility (atmosphere/sun_visibility.glsl) at three points of the ray beyond the volume, so that
+// the far ground under a deck is not seen through sunlit air.
 vec4 airToGround(vec2 uv, vec3 ro, vec3 rd, float t) {
     vec4 near = airTo(uv, t);
 #if ATMOSPHERE
@@ -53,7 +57,10 @@ vec4 airToGround(vec2 uv, vec3 ro, vec3 rd, float t) {
         vec3 up = atmosphereTransmittance(altitude(ro), dot(upAt(ro), -rd));
         vec3 down = atmosphereTransmittance(altitude(g), dot(upAt(g), -rd));
         vec3 transmittance = clamp(down / max(up, vec3(1e-6)), 0.0, 1.0);
-        vec4 whole = vec4(skyViewRadiance(rd) * sunRadiance(), dot(transmittance, vec3(1.0 / 3.0)));
+        float d0 = u_aerialPerspectiveDistance;
+        float lit = (airVisibility(ro + rd * mix(d0, t, 0.1)).y + airVisibility(ro + rd * mix(d0, t, 0.5)).y
+                     + airVisibility(ro + rd * mix(d0, t, 0.9)).y) / 3.0;
+        vec4 whole = vec4(skyViewRadiance(rd) * sunRadiance() * lit, dot(transmittance, vec3(1.0 / 3.0)));
         return mix(near, whole, far);
     }
 #endif

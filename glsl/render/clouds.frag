@@ -184,6 +184,44 @@ float sunOpticalDepth(vec3 p, vec3 sunDir, float rho, NoiseLod lod) {
 
 // Most lit samples (density above 0) that the march keeps before it lights them (LitSamples). A define,
 // so that a test can make every stretch one sample long (tests/render/test_ladder.py).
+// The far field: the layer beyond the march's reach (u_maxDistance), out to where the ray leaves the
+// layer (at most FAR_FIELD_DISTANCE), in FAR_FIELD_STEPS steps spaced quadratically (short first),
+// jittered as the march's are: the density without its detail (cheapCloudDensity, FAR_FIELD_LOD), the sun's optical
+// depth from the cloud shadow maps (the far one beyond the near) in place of a light march, and the
+// lighting model of every sample. Only rays cut by u_maxDistance pay for it: those toward the horizon,
+// where a deck would otherwise stop short of it and show the clear sky beneath (docs/environment.md).
+const int FAR_FIELD_STEPS = 3;
+const float FAR_FIELD_DISTANCE = 300000.0;
+// Its noise: the base at a coarse level and the detail's mean, as the far shadow map reads it (steps of
+// tens of kilometres would alias the finest noise, and scattered fetches of it are slow on a CPU).
+const NoiseLod FAR_FIELD_LOD = NoiseLod(3.0, 3.0, 1.0);
+
+void marchFarField(inout vec4 state, inout float depthSum, vec3 ro, vec3 rd, float cosTheta, Sunlight light,
+                   vec3 abc, float along) {
+#if FAR_FIELD && VIEW != VIEW_PROFILE && VIEW != VIEW_DENSITY
+    vec2 whole = layerSegment(ro, rd, FAR_FIELD_DISTANCE);
+    float t0 = max(u_maxDistance, whole.x), t1 = whole.y;
+    // An `if` around the steps, not an early return: llvmpipe skips a branch that no pixel of its group
+    // takes, but ran the steps after a return for every group (8 ms of a 100 ms clouds pass).
+    if (t1 > t0 && state.a >= u_earlyExitTransmittance) {
+        float sigmaT = u_sigmaS + u_sigmaA;
+        float n = float(FAR_FIELD_STEPS);
+        for (int i = 0; i < FAR_FIELD_STEPS; ++i) {
+            float a = float(i) / n, b = float(i + 1) / n;
+            float ta = t0 + (t1 - t0) * a * a, tb = t0 + (t1 - t0) * b * b;
+            float ts = mix(ta, tb, along);
+            vec3 p = ro + rd * ts;
+            float rho = cheapCloudDensity(p, FAR_FIELD_LOD);
+            if (rho > 0.0) {
+                float weight = marchedStep(state, depthSum, sigmaT * rho, tb - ta, ts);
+                state.rgb += sampleLight(p, rho, cloudShadowOpticalDepth(p), cosTheta,
+                                         SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc, weight);
+            }
+        }
+    }
+#endif
+}
+
 #ifndef LIT_SAMPLES
 #define LIT_SAMPLES 8
 #endif
@@ -364,6 +402,7 @@ void main() {
         done = state.a < u_earlyExitTransmittance;
     }
 #endif
+    marchFarField(state, depthSum, ro, rd, cosTheta, light, abc, along);
 #if SLAB_OCTAVES
     state.rgb += slabAlbedo(state.a, u_msSlabDepth) * rayOctaves;
 #endif

@@ -1,66 +1,18 @@
 #version 330 core
 // The cloud shadow pass: one ray per texel from the sun's side through the layer
-// (shadow_frame.glsl), holding what the ground and the air need to know of the
-// clouds' optical depth along the sunlight, as a Beer shadow map:
-//
-//   r = d_front   the depth of the first cloud along the ray [m]
-//   g = mean extinction sigma_t rho over the cloud's span [1/m]
-//   b = tau_max   the optical depth of the whole ray
-//
-// so that at any depth d, tau(d) = min(tau_max, g max(0, d - d_front))
-// (cloud_shadow.glsl). One texel answers the ground, the air in front of the
-// clouds (light shafts) and any point inside the layer with one fetch.
-//
-// The span's ends are found by bisection between the samples either side of them
-// (cloudEdge), not rounded to the samples: every ray's samples sit at the same altitudes
-// (they start at the layer's top), so rounded fronts would fall on a few altitudes one
-// step apart, and g of a dense cloud (tenths per metre) turns a front tens of metres early
-// into an optical depth of tens: the ambient light of the clouds' sides (lighting/ambient.glsl)
-// in horizontal bands one shadow step apart (417 m of altitude for the storm preset's 24 steps).
+// (shadow_frame.glsl) over shadow_extent around the camera, holding what the ground and the
+// air need to know of the clouds' optical depth along the sunlight, as a Beer shadow map
+// (shadow_map.glsl), so that at any depth d, tau(d) = min(tau_max, g max(0, d - d_front))
+// (cloud_shadow.glsl). One texel answers the ground, the air in front of the clouds
+// (light shafts) and any point inside the layer with one fetch.
 //
 // Reference: S. Hillaire, "Physically Based Sky, Atmosphere and Cloud Rendering in
 // Frostbite", SIGGRAPH 2016 course, section 5.8 (Beer shadow maps); docs/environment.md.
 
-#include "params.glsl"
-#include "shadow_frame.glsl"
-#include "../model/density.glsl"
+#include "shadow_map.glsl"
 
 out vec4 o_shadow;
 
-//: Halvings of the interval between an empty and a dense sample that place a span's end:
-//: 2^-6 of a step (7 m of altitude for the storm preset's steps), below a pixel's footprint.
-const int SHADOW_EDGE_BISECTIONS = 6;
-
-// The depth between `outside` (no cloud) and `inside` (cloud) along start - l t where the
-// cloud begins, by bisection on its density (either order of the two depths).
-float cloudEdge(vec3 start, vec3 l, float outside, float inside) {
-    for (int k = 0; k < SHADOW_EDGE_BISECTIONS; ++k) {
-        float mid = 0.5 * (outside + inside);
-        if (cloudDensity(start - l * mid) > 0.0) inside = mid; else outside = mid;
-    }
-    return 0.5 * (outside + inside);
-}
-
 void main() {
-    ShadowFrame f = shadowFrame();
-    vec2 uv = gl_FragCoord.xy / float(u_shadowMapSize);
-    vec3 start = f.origin + f.l * f.far + ((2.0 * uv.x - 1.0) * f.x + (2.0 * uv.y - 1.0) * f.y) * u_shadowExtent;
-    vec2 segment = layerSegment(start, -f.l, 4.0 * f.far);
-    float sigmaT = u_sigmaS + u_sigmaA;
-    float tau = 0.0, front = -1.0, back = 0.0;
-    if (segment.y > segment.x) {
-        float dt = (segment.y - segment.x) / float(u_shadowSteps);
-        for (int i = 0; i < u_shadowSteps; ++i) {
-            float t = segment.x + (float(i) + 0.5) * dt;
-            float rho = cloudDensity(start - f.l * t);
-            if (rho > 0.0) {
-                front = front < 0.0 ? cloudEdge(start, f.l, max(t - dt, segment.x), t) : front;
-                back = t;
-                tau += sigmaT * rho * dt;
-            }
-        }
-        if (front >= 0.0) back = cloudEdge(start, f.l, min(back + dt, segment.y), back);
-    }
-    float span = max(back - front, 1.0);
-    o_shadow = front < 0.0 ? vec4(f.far * 4.0, 0.0, 0.0, 1.0) : vec4(front, tau / span, tau, 1.0);
+    o_shadow = shadowMapTexel(shadowFrame(), gl_FragCoord.xy / float(u_shadowMapSize));
 }

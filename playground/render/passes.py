@@ -71,7 +71,7 @@ def default_passes() -> list[Pass]:
     noise = CLOUD_MODEL_INPUTS
     transmittance = {"u_transmittanceLut": "transmittance_lut"}
     scattering = {**transmittance, "u_multiScatteringLut": "multiscattering_lut"}
-    shadow = {"u_cloudShadowMap": "cloud_shadow"}
+    shadow = {"u_cloudShadowMap": "cloud_shadow", "u_cloudShadowMapFar": "cloud_shadow_far"}
     return [
         # The weather (docs/weather.md): the simulation steps only when the clock moves; the map it and the
         # painted layer give is rebuilt only when either changed (with weather = noise: the baked map).
@@ -93,6 +93,9 @@ def default_passes() -> list[Pass]:
         # The clouds' Beer shadow map from the sun (docs/environment.md).
         Pass("cloud_shadow", "shadow/cloud_shadow.frag", inputs=noise, cached=True,
              size=lambda v: (v["shadow_map_size"],) * 2, enabled=lambda v: v["cloud_shadows"]),
+        # ... and a coarser one beyond it, for the far air, ground and clouds (shadow/cloud_shadow_far.frag).
+        Pass("cloud_shadow_far", "shadow/cloud_shadow_far.frag", inputs=noise, cached=True,
+             size=lambda v: (v["far_shadow_map_size"],) * 2, enabled=lambda v: v["cloud_shadows"] and v["far_shadows"]),
         # The optical depth toward the sun past the light march's first steps (playground/render/light_volume.py).
         light_volume_pass(lambda v: _real_time(v) and light_volume_on(v)),
         # The sky's light on the clouds and the ground, the ground's share under the clouds' shadow.

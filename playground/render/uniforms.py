@@ -23,12 +23,13 @@ def render_size(values: Mapping[str, Any], size: tuple[int, int]) -> tuple[int, 
     return (-(-size[0] // scale), -(-size[1] // scale))
 
 
-def shadow_origin(values: Mapping[str, Any]) -> tuple[float, float]:
+def shadow_origin(values: Mapping[str, Any], far: bool = False) -> tuple[float, float]:
     """The shadow map's origin o (glsl/shadow/shadow_frame.glsl): the camera's (x, z) snapped to the map's
     texel grid, so that the map does not swim as the camera moves. Computed here rather than in the
     shader so that the map, a cached pass keyed on what it reads, is rebuilt only when o moves, not
-    at every step of a moving camera."""
-    texel = 2.0 * float(values["shadow_extent"]) / int(values["shadow_map_size"])
+    at every step of a moving camera. ``far``: the far map's (far_shadow_extent, far_shadow_map_size)."""
+    prefix = "far_" if far else ""
+    texel = 2.0 * float(values[f"{prefix}shadow_extent"]) / int(values[f"{prefix}shadow_map_size"])
     x, _, z = values["camera_position"]
     return (math.floor(x / texel) * texel, math.floor(z / texel) * texel)
 
@@ -57,5 +58,5 @@ def frame_builtins(values: Mapping[str, Any], size: tuple[int, int], time: float
                 "u_upscalePixel": block_pixel(frame), "u_upscaleLayout": upscale_layout(render_size(values, size)),
                 "u_detailMinimum": noise.detail_minimum, "u_detailMean": noise.detail_mean,
                 "u_detailMaximum": noise.detail_maximum, "u_detailFrequency": int(values["detail_frequency"]),
-                "u_shadowOrigin": shadow_origin(values), "u_lightVolumeOrigin": light_volume_origin(values)}
+                "u_shadowOrigin": shadow_origin(values), "u_farShadowOrigin": shadow_origin(values, far=True), "u_lightVolumeOrigin": light_volume_origin(values)}
     return builtins, (jitter, offset)

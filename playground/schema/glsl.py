@@ -53,6 +53,7 @@ uniform float u_detailMean;    // its mean (erodes the light march's cheap sampl
 uniform float u_detailMaximum; // its greatest value (bounds the inverted detail's erosion)
 uniform int u_detailFrequency; // Worley cells per tile of its first octave (detail_frequency)
 uniform vec2 u_shadowOrigin;   // the camera's ground point (x, z) snapped to the shadow map's texels [m]
+uniform vec2 u_farShadowOrigin; // the same, snapped to the far shadow map's texels [m]
 uniform vec2 u_lightVolumeOrigin; // the light volume's centre (x, z), snapped to its texels [m]
 uniform vec2 u_upscalePixel;   // temporal upscaling: the pixel of each block this frame marches [render px]
 uniform ivec2 u_upscaleLayout; // temporal upscaling: the clouds target's (column group stride, blocks across)

@@ -99,6 +99,15 @@ PARAMS: tuple[Param, ...] = (
        requires={"cloud_shadows": (True,)}),
     param("shadow_steps", "int", 24, "environment", "Density samples of each shadow-map ray through the layer.", 2, 256,
        requires={"cloud_shadows": (True,)}),
+    param("far_shadows", "bool", True, "environment",
+       "Far cloud shadows: beyond the shadow map's region, a second, coarser map over far_shadow_extent shadows the "
+       "air, the ground and the far clouds' sky light, so that the air under a distant deck does not glow in "
+       "unshadowed sunlight (off: no shadow beyond shadow_extent).", kind="define", requires={"cloud_shadows": (True,)}),
+    param("far_shadow_extent", "float", 160000.0, "environment",
+       "Half-width of the square region the far cloud shadow map covers.", 10000.0, 1000000.0, unit="m", log=True,
+       requires={"far_shadows": (True,)}),
+    param("far_shadow_map_size", "int", 64, "environment", "Texels per side of the far cloud shadow map.", 16, 1024,
+       requires={"far_shadows": (True,)}),
     param("light_shafts", "bool", True, "environment",
        "Light shafts: the air's in-scattering of sunlight is masked by the cloud shadow map, so gaps between clouds "
        "send visible rays.", kind="define", requires={"atmosphere": (True,), "cloud_shadows": (True,)}),

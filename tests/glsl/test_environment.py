@@ -33,7 +33,10 @@ def probe(r, expression: str, includes, **inputs) -> np.ndarray:
         r.ctx.detect_framebuffer(0).use()
 
 
-SHADOW = dict(coverage=0.6, shadow_map_size=32, shadow_extent=8000.0, shadow_steps=48, sun_elevation=40.0)
+#: The near map alone (its tests measure it against the direct march over its whole region, the outer tenth
+#: where the far map would blend in too).
+SHADOW = dict(coverage=0.6, shadow_map_size=32, shadow_extent=8000.0, shadow_steps=48, sun_elevation=40.0,
+              far_shadows=False)
 
 
 @pytest.fixture(scope="module")
@@ -59,6 +62,27 @@ def test_the_shadow_map_gives_the_ground_the_transmittance_of_a_direct_march(sha
     assert 0.15 < np.mean(want < 0.95) < 0.9  # the region holds both shadow and light
     error = np.abs(got - want)
     assert error.mean() < 0.005 and error.max() < 0.15, (error.mean(), error.max())
+
+
+def test_beyond_the_near_map_the_far_map_shadows_the_ground_as_a_direct_march_does(shadowed):
+    """Ground points of the far map's texel centres outside the near map's region (and its blend): exp(-tau)
+    from the maps against the 1024-step direct march through the model's full density. The far map reads a
+    coarse density (its base at mip level 3, the detail's mean: shadow/shadow_map.glsl). Measured: mean
+    error 0.053, 31 % of the points shadowed (0.0017 when it read the full density). Planted: no shadow
+    beyond the near map (as before the far map), or the far map read with the near map's frame: mean
+    error 0.26 either way."""
+    r, near_only = shadowed
+    values = fast_values(**{**SHADOW, "far_shadows": True, "far_shadow_extent": 32000.0, "far_shadow_map_size": 32})
+    r.render(values, (16, 16))
+    i, j = np.meshgrid(np.arange(32.0), np.arange(32.0))
+    outside = np.maximum(np.abs(2 * (i + 0.5) / 32 - 1), np.abs(2 * (j + 0.5) / 32 - 1)) > 8000.0 / 32000.0 + 0.1
+    i, j = i[outside], j[outside]
+    got = probe(r, "cloudShadow(farShadowTexelPoint(i, j, 0.0))", ["direct_sun_march.glsl", "shadow/cloud_shadow.glsl"],
+                i=i, j=j)
+    want = probe(r, "directSunTransmittance(farShadowTexelPoint(i, j, 0.0), 1024)", ["direct_sun_march.glsl"], i=i, j=j)
+    assert 0.15 < np.mean(want < 0.95) < 0.9
+    assert np.abs(got - want).mean() < 0.1, np.abs(got - want).mean()
+    r.render(near_only, (16, 16))  # the module's other tests read the fixture's frame
 
 
 def test_the_shadow_map_inside_the_layer_follows_the_beer_shadow_map_approximation(shadowed):
@@ -271,6 +295,24 @@ def test_light_shafts_change_nothing_under_a_clear_sky():
     off = aerial_lut(fast_values(coverage=0.0, light_shafts=False))
     assert off[..., :3].max() > 1e-3  # the air does scatter
     np.testing.assert_array_equal(on, off)
+
+
+#: A camera under an overcast deck (the preset's layer and density).
+DECK = dict(coverage=1.0, coverage_softness=0.05, cloud_type=0.55, cloud_bottom=900.0, cloud_top=4200.0,
+            density_multiplier=1.6, sun_elevation=50.0, camera_position=(0.0, 200.0, 0.0),
+            camera_target=(0.0, 1000.0, -10000.0), shadow_map_size=32, shadow_extent=20000.0, shadow_steps=24)
+
+
+def test_under_a_deck_the_air_scatters_the_little_light_the_deck_lets_through():
+    """Under a complete deck the air's in-scattering with light shafts against without (the clear sky's):
+    the sun's share is shadowed and the multiple scattering takes the deck's diffuse transmittance, so the
+    median froxel keeps a tenth of it. Measured: median ratio 0.098 (the froxels in and above the deck,
+    lit from above, up to 0.73). Planted: the multiple scattering unshadowed (as before, the clear sky's
+    light under the deck: the overcast horizon's blue strip): median 0.40."""
+    on = aerial_lut(fast_values(**DECK, light_shafts=True))
+    off = aerial_lut(fast_values(**DECK, light_shafts=False))
+    ratio = on[..., :3].sum(-1) / off[..., :3].sum(-1)
+    assert np.median(ratio) < 0.2 and ratio.max() <= 1.0 + 1e-6, (np.median(ratio), ratio.max())
 
 
 #: A camera under broken clouds looking toward a sun 10 degrees up: the shadow map covers the
@@ -534,6 +576,7 @@ def test_the_background_is_rendered_again_when_what_it_reads_changes_and_only_th
 #: than read from the schema's ranges (so that a range lost from the schema shows).
 BAD = {
     "cloud_shadows": "maybe", "shadow_extent": "-1", "shadow_map_size": "0", "shadow_steps": "0",
+    "far_shadows": "maybe", "far_shadow_extent": "5000", "far_shadow_map_size": "8",
     "light_shafts": "maybe", "atmosphere": "maybe", "rayleigh_scattering": "-1,13,33",
     "rayleigh_scale_height": "0", "mie_scattering": "-4", "mie_absorption": "-1", "mie_scale_height": "0",
     "mie_g": "1.5", "ozone_absorption": "0.6,-1,0.08", "ozone_center": "-5000", "ozone_width": "0",

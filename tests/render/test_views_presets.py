@@ -43,8 +43,10 @@ def test_each_view_renders(view):
 #: off (its light through the air is checked in tests/glsl/test_atmosphere.py and tests/glsl/test_environment.py).
 # The talk's lighting (a constant sun and a graded ambient colour) and its model (bench.PLAIN_MODEL):
 # with the default domes and billows one pixel of 576 is 4.2e-6 off in float32, 3x the bound.
+#: The reference marches to max_distance: the far field beyond it (far_field) is left out of both sides
+#: (tests/render/test_far_field.py measures it).
 REFERENCE_FRAME = dict(blue_noise=False, taa_frames=1, skip_empty=False, max_distance=8000.0, step_size=200.0,
-                       atmosphere=False, **PLAIN_MODEL)
+                       atmosphere=False, far_field=False, **PLAIN_MODEL)
 REFERENCE_SIZE = (16, 9)
 
 
