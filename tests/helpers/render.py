@@ -14,6 +14,11 @@ FAST = {
     "max_steps": 96,
     "step_size": 250.0,
     "light_steps": 3,
+    # The world beyond the near shadow map and the march (docs/environment.md): a second shadow pass and a
+    # larger clouds program to compile for every variant; tests/render/test_far_field.py and
+    # tests/glsl/test_environment.py turn them on where they are measured.
+    "far_shadows": False,
+    "far_field": False,
 }
 
 _renderer: Renderer | None = None
