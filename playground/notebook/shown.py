@@ -46,9 +46,11 @@ class Comparison:
         return self.table()
 
     def _repr_html_(self) -> str:
-        head = "".join(f"<th>{h}</th>" for h in ("term", "rmse", "bias", "worst block", "truth noise"))
+        head = "".join(f"<th>{h}</th>" for h in ("term", "rmse", "bias", "worst block", "truth noise (blocks)",
+                                                  "truth noise (pixels)"))
         body = "".join(f"<tr><td>{html.escape(r.term)}</td><td>{r.rmse:.1%}</td><td>{r.bias:+.1%}</td>"
-                       f"<td>{r.worst_block:.1%}</td><td>{r.noise:.1%}</td></tr>" for r in self.rows)
+                       f"<td>{r.worst_block:.1%}</td><td>{r.noise:.1%}</td><td>{r.pixel_noise:.1%}</td></tr>"
+                       for r in self.rows)
         w, h = self.size
         caption = (f"{html.escape(self.name)}: the real-time image against the path-traced truth, {w}x{h}, "
                    f"{self.block}x{self.block} blocks, {self.march} march, {self.spp} spp (relative RMSE of block-mean "

@@ -14,7 +14,8 @@ For each, the luminance's 16x16-pixel block means over the blocks with cloud (wh
 real-time transmittance is below 0.95): the relative RMSE and the mean bias (both over the
 truth's mean), the worst block's relative error, and the truth's own noise: the truth is the mean
 of two independent halves (seeds 0 and 1, spp / 2 each), and half their relative RMSE estimates
-the noise of that mean, the least error the term can show.
+the noise of that mean, the least error the term can show; over the blocks, and over the pixels
+with cloud (what a fit or a picture of the truth sees of its fireflies).
 
 The real-time side is marched to convergence by default (``march = converged``,
 :data:`CONVERGED_MARCH`): a step of ``step_size`` everywhere (no growth with distance), 32 light
@@ -58,8 +59,10 @@ class Row:
     rmse: float
     bias: float
     worst_block: float
-    #: the truth's own noise, relative RMSE (nan where not measured)
+    #: the truth's own noise, relative RMSE of its block means (nan where not measured)
     noise: float = float("nan")
+    #: the same per pixel: over the pixels with cloud, half the RMS difference of the halves over the mean
+    pixel_noise: float = float("nan")
 
 
 def block_means(image: np.ndarray, block: int = BLOCK) -> np.ndarray:
@@ -76,21 +79,25 @@ def luminance(rgb: np.ndarray) -> np.ndarray:
 
 
 def errors(term: str, real_time: np.ndarray, truth: np.ndarray, cloud: np.ndarray,
-           halves: tuple[np.ndarray, np.ndarray] | None = None, block: int = BLOCK) -> Row:
+           halves: tuple[np.ndarray, np.ndarray] | None = None, block: int = BLOCK,
+           cloud_pixels: np.ndarray | None = None) -> Row:
     """The term's row from the two images' luminance and the blocks with cloud (a boolean grid
     of ``block`` x ``block`` tiles); ``halves``, two independent truths whose mean is ``truth``,
-    give its noise."""
+    give its noise, over the blocks and (with ``cloud_pixels``, a boolean image) over the pixels."""
     rt, tr = block_means(luminance(real_time), block)[cloud], block_means(luminance(truth), block)[cloud]
     if rt.size == 0:
         return Row(term, float("nan"), float("nan"), float("nan"))
     scale = max(float(tr.mean()), 1e-12)
     diff = rt - tr
-    noise = float("nan")
+    noise = pixel_noise = float("nan")
     if halves is not None:
         d = block_means(luminance(halves[0]), block)[cloud] - block_means(luminance(halves[1]), block)[cloud]
         noise = float(0.5 * np.sqrt(np.mean(d ** 2)) / scale)
+        if cloud_pixels is not None and cloud_pixels.any():
+            a, b = luminance(halves[0])[cloud_pixels], luminance(halves[1])[cloud_pixels]
+            pixel_noise = float(0.5 * np.sqrt(np.mean((a - b) ** 2)) / max(float(0.5 * (a + b).mean()), 1e-12))
     return Row(term, float(np.sqrt(np.mean(diff ** 2)) / scale), float(diff.mean() / scale),
-               float(np.max(np.abs(diff) / np.maximum(tr, 1e-3 * scale))), noise)
+               float(np.max(np.abs(diff) / np.maximum(tr, 1e-3 * scale))), noise, pixel_noise)
 
 
 def march_values(values: Mapping[str, Any], march: str) -> dict[str, Any]:
@@ -217,8 +224,9 @@ def require_cloud(alpha: np.ndarray, block: int = BLOCK) -> np.ndarray:
 
 def rows(real_time: Mapping[str, np.ndarray], halves: Mapping[str, tuple], block: int = BLOCK) -> list[Row]:
     cloud = require_cloud(real_time["alpha"], block)
-    return [errors(term, real_time[term], 0.5 * (halves[term][0] + halves[term][1]), cloud, halves[term], block)
-            for term in TERMS]
+    pixels = real_time["alpha"] < CLOUD_TRANSMITTANCE
+    return [errors(term, real_time[term], 0.5 * (halves[term][0] + halves[term][1]), cloud, halves[term], block,
+                   pixels) for term in TERMS]
 
 
 def compare(renderer, values: Mapping[str, Any], size, spp: int, march: str = "converged",
@@ -260,8 +268,9 @@ def save_pictures(images: dict, out_dir: Path, name: str) -> list[Path]:
 
 
 def format_table(name: str, rows: list[Row]) -> str:
-    lines = [f"{name}: term      rmse     bias    worst block   truth noise"]
-    lines += [f"  {r.term:<10} {r.rmse:7.1%} {r.bias:+8.1%} {r.worst_block:9.1%} {r.noise:9.1%}" for r in rows]
+    lines = [f"{name}: term      rmse     bias    worst block   truth noise: blocks  pixels"]
+    lines += [f"  {r.term:<10} {r.rmse:7.1%} {r.bias:+8.1%} {r.worst_block:9.1%} {r.noise:18.1%} {r.pixel_noise:7.1%}"
+              for r in rows]
     return "\n".join(lines)
 
 

@@ -107,6 +107,15 @@ def test_truth_noise_is_half_the_rmse_of_its_two_halves():
     m = np.mean([yt[i:i + BLOCK, j:j + BLOCK].mean() for i in (0, 16) for j in (0, 16)])
     assert row.noise == pytest.approx(0.5 * np.sqrt(np.mean(np.square(d))) / m, rel=1e-5)
     assert row.rmse == 0.0
+    # Per pixel, over the pixels with cloud (here the left half): the same statistic without the block means,
+    # by loops (0.060 here, the blocks 0.0037). Planted: the block noise reported for it fails.
+    pixels = np.zeros((32, 32), bool)
+    pixels[:, :16] = True
+    row = errors("t", truth, truth, cloud, (h0, h1), cloud_pixels=pixels)
+    dp = [y0[i, j] - y1[i, j] for i in range(32) for j in range(16)]
+    mp = np.mean([0.5 * (y0[i, j] + y1[i, j]) for i in range(32) for j in range(16)])
+    assert row.pixel_noise == pytest.approx(0.5 * np.sqrt(np.mean(np.square(dp))) / mp, rel=1e-5)
+    assert row.pixel_noise > 3 * row.noise
 
 
 def test_converged_march_changes_only_the_march():
