@@ -35,6 +35,10 @@ vec2 intersectAltitude(vec3 o, vec3 d, float h) {
 
 // The first stretch [t0, t1] of the ray inside the shell between the altitudes low and high,
 // clipped to [0, maxDistance]; t1 <= t0 when the ray never enters it (or meets the ground first).
+// The farthest the clouds reach along a ray with the far field (far_field): render/clouds.frag marches
+// the layer past max_distance out to here, and the path tracer (truth/path_trace.frag) traces as far.
+const float FAR_FIELD_DISTANCE = 300000.0;
+
 vec2 shellSegment(vec3 o, vec3 d, float maxDistance, float low, float high) {
     float ho = altitude(o);
     vec2 top = intersectAltitude(o, d, high);

@@ -185,13 +185,12 @@ float sunOpticalDepth(vec3 p, vec3 sunDir, float rho, NoiseLod lod) {
 // Most lit samples (density above 0) that the march keeps before it lights them (LitSamples). A define,
 // so that a test can make every stretch one sample long (tests/render/test_ladder.py).
 // The far field: the layer beyond the march's reach (u_maxDistance), out to where the ray leaves the
-// layer (at most FAR_FIELD_DISTANCE), in FAR_FIELD_STEPS steps spaced quadratically (short first),
+// layer (at most FAR_FIELD_DISTANCE, model/layer.glsl), in FAR_FIELD_STEPS steps spaced quadratically (short first),
 // jittered as the march's are: the density without its detail (cheapCloudDensity, FAR_FIELD_LOD), the sun's optical
 // depth from the cloud shadow maps (the far one beyond the near) in place of a light march, and the
 // lighting model of every sample. Only rays cut by u_maxDistance pay for it: those toward the horizon,
 // where a deck would otherwise stop short of it and show the clear sky beneath (docs/environment.md).
 const int FAR_FIELD_STEPS = 3;
-const float FAR_FIELD_DISTANCE = 300000.0;
 // Its noise: the base at a coarse level and the detail's mean, as the far shadow map reads it (steps of
 // tens of kilometres would alias the finest noise, and scattered fetches of it are slow on a CPU).
 const NoiseLod FAR_FIELD_LOD = NoiseLod(3.0, 3.0, 1.0);

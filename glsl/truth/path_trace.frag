@@ -116,7 +116,14 @@ void main() {
     float sigmaForward = u_sigmaS * u_truthForwardShare;
     int maxEvents = u_truthMaxScattering > 0 ? u_truthMaxScattering : 1 << 30;
 
-    Track path = newTrack(u_cameraPosition, cameraRay(uv), u_maxDistance);
+    // The camera ray reaches as far as the real-time clouds do: max_distance, or with the far field the
+    // layer's exit (model/layer.glsl's FAR_FIELD_DISTANCE).
+#if FAR_FIELD
+    float reach = FAR_FIELD_DISTANCE;
+#else
+    float reach = u_maxDistance;
+#endif
+    Track path = newTrack(u_cameraPosition, cameraRay(uv), reach);
     Sunlight light = raySunlight(u_cameraPosition + path.d * max(path.t, 0.0), sunDir);
     Track shadow = path;
     bool shadowing = false;  // a shadow ray toward the sun is being tracked

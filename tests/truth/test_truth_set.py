@@ -11,14 +11,23 @@ import subprocess
 import sys
 import time
 
+from dataclasses import replace
+
 import numpy as np
 
 from playground.truth import truth_set
 from playground.truth.truth_set import draw_scene, run_set
 
+from helpers.render import FAST
+
 SIZE, SPP = (32, 18), 2
 #: seed 1's first scenes draw the baked noise, not the simulated weather (cheaper to trace)
 SEED = 1
+
+
+def _scenes(n: int):
+    """The set's first n scenes with the suite's fast settings (small noise volumes, a short march) over them."""
+    return [replace(s, changes={**FAST, **s.changes}) for s in (draw_scene(SEED, i) for i in range(n))]
 
 
 def _entries(out) -> dict[str, dict[str, np.ndarray]]:
@@ -58,7 +67,7 @@ def test_a_local_cluster_of_two_workers_traces_what_one_process_traces(tmp_path)
 
     Planted: the worker tracing the default view whatever the scene's changes: the serial and the
     cluster runs agree, and the test fails where it checks that the scenes' truths differ."""
-    scenes = [draw_scene(SEED, i) for i in range(3)]
+    scenes = _scenes(3)
     serial = run_set(scenes, tmp_path / "serial", SIZE, SPP, serial=True)
     assert sorted(serial.scenes) == [s.name for s in scenes]
     run_set(scenes, tmp_path / "cluster", SIZE, SPP, workers=2)
@@ -75,7 +84,7 @@ def test_a_local_cluster_of_two_workers_traces_what_one_process_traces(tmp_path)
 
 
 def test_a_second_run_traces_only_the_scenes_it_lacks(tmp_path, monkeypatch):
-    scenes = [draw_scene(SEED, i) for i in range(2)]
+    scenes = _scenes(2)
     run_set(scenes[:1], tmp_path, SIZE, SPP, serial=True)
     traced = []
     real = truth_set.trace_scene
@@ -101,7 +110,7 @@ def test_a_killed_truth_set_resumes_to_the_uninterrupted_entries(tmp_path):
     command = [sys.executable, "-m", "playground", "truth-set", "--scenes", "3", "--seed", str(SEED),
                "--size", "x".join(map(str, SIZE)), "--spp", str(SPP), "--serial"]
     whole = tmp_path / "whole"
-    subprocess.run([*command, "--out", str(whole)], check=True, capture_output=True, timeout=240)
+    run_set([draw_scene(SEED, i) for i in range(3)], whole, SIZE, SPP, serial=True)  # as the command does
     killed = tmp_path / "killed"
     proc = subprocess.Popen([*command, "--out", str(killed)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 120
