@@ -14,5 +14,11 @@
 out vec4 o_shadow;
 
 void main() {
-    o_shadow = shadowMapTexel(shadowFrame(), gl_FragCoord.xy / float(u_shadowMapSize));
+    // The far map (far_shadows) is the same pass over far_shadow_extent: beyond the near map's region it
+    // shadows the air under a deck tens of kilometres away, the far ground and the far clouds' sky light
+    // (cloud_shadow.glsl reads it there).
+    if (u_farShadowPass)
+        o_shadow = shadowMapTexel(farShadowFrame(), gl_FragCoord.xy / float(u_farShadowMapSize));
+    else
+        o_shadow = shadowMapTexel(shadowFrame(), gl_FragCoord.xy / float(u_shadowMapSize));
 }

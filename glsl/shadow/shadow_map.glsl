@@ -1,4 +1,4 @@
-// One texel of a cloud Beer shadow map (cloud_shadow.frag, cloud_shadow_far.frag): the ray toward -l
+// One texel of a cloud Beer shadow map (cloud_shadow.frag, the near map's pass and the far one's): the ray toward -l
 // through the texel at uv of the map of frame f, marched through the layer in u_shadowSteps samples,
 //
 //   r = d_front   the depth of the first cloud along the ray [m]
@@ -19,20 +19,16 @@
 #include "shadow_frame.glsl"
 #include "../model/density.glsl"
 
-// The density the map's rays read: the model's own, or for the far map (FAR_SHADOW_MAP), whose texels lie
+// The density the map's rays read: the model's own, or for the far map (u_farShadowPass), whose texels lie
 // kilometres apart, its base at a coarse level and the detail's mean: a texel's ray then reads the cloud
 // averaged over about its own width rather than a point of the finest noise (and a software rasteriser
-// fetches texels that lie near one another: the far map at 64x64 cost 15.5 ms at level 0).
-#ifdef FAR_SHADOW_MAP
+// fetches texels that lie near one another: the far map at 64x64 cost 15.5 ms at level 0). A uniform, not a
+// define: both passes run one program, compiled once.
+uniform bool u_farShadowPass;
 const NoiseLod FAR_SHADOW_LOD = NoiseLod(3.0, 3.0, 1.0);
 float shadowDensity(vec3 p) {
-    return cheapCloudDensity(p, FAR_SHADOW_LOD);
+    return u_farShadowPass ? cheapCloudDensity(p, FAR_SHADOW_LOD) : cloudDensity(p);
 }
-#else
-float shadowDensity(vec3 p) {
-    return cloudDensity(p);
-}
-#endif
 
 //: Halvings of the interval between an empty and a dense sample that place a span's end:
 //: 2^-6 of a step (7 m of altitude for the storm preset's steps), below a pixel's footprint.

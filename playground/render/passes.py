@@ -11,6 +11,7 @@ A new term is a GLSL file and one :class:`~playground.gpu.passes.Pass` in this l
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any, Mapping
 
 import moderngl
@@ -64,6 +65,16 @@ def _separable_upsample(values: Mapping[str, Any]) -> bool:
     return upsampled(values) and values["upsample_filter"] in ("catmull-rom", "edge-aware")
 
 
+@dataclass
+class ShadowMapPass(Pass):
+    """A cloud shadow map's pass: the near map, or with ``far`` the far one (``u_farShadowPass``)."""
+
+    far: bool = False
+
+    def extra_uniforms(self, renderer, frame, first_unit: int) -> dict[str, Any]:
+        return {"u_farShadowPass": self.far}
+
+
 def default_passes() -> list[Pass]:
     """The frame, in order: the atmosphere's look-up tables (cached), the cloud shadow map, the
     aerial-perspective volume, clouds and resolve (real-time), truth and its mean (path-traced), or
@@ -90,12 +101,13 @@ def default_passes() -> list[Pass]:
              cached=True, enabled=_atmosphere),
         Pass("sky_view_lut", "atmosphere/sky_view_lut.frag", inputs=scattering, size=_table_size(SKY_VIEW_SIZE), cached=True,
              enabled=_atmosphere),
-        # The clouds' Beer shadow map from the sun (docs/environment.md).
-        Pass("cloud_shadow", "shadow/cloud_shadow.frag", inputs=noise, cached=True,
-             size=lambda v: (v["shadow_map_size"],) * 2, enabled=lambda v: v["cloud_shadows"]),
-        # ... and a coarser one beyond it, for the far air, ground and clouds (shadow/cloud_shadow_far.frag).
-        Pass("cloud_shadow_far", "shadow/cloud_shadow_far.frag", inputs=noise, cached=True,
-             size=lambda v: (v["far_shadow_map_size"],) * 2, enabled=lambda v: v["cloud_shadows"] and v["far_shadows"]),
+        # The clouds' Beer shadow map from the sun (docs/environment.md), and a coarser one beyond it for
+        # the far air, ground and clouds: one program, the far pass telling it which (ShadowMapPass).
+        ShadowMapPass("cloud_shadow", "shadow/cloud_shadow.frag", inputs=noise, cached=True,
+                      size=lambda v: (v["shadow_map_size"],) * 2, enabled=lambda v: v["cloud_shadows"]),
+        ShadowMapPass("cloud_shadow_far", "shadow/cloud_shadow.frag", inputs=noise, cached=True,
+                      size=lambda v: (v["far_shadow_map_size"],) * 2,
+                      enabled=lambda v: v["cloud_shadows"] and v["far_shadows"], far=True),
         # The optical depth toward the sun past the light march's first steps (playground/render/light_volume.py).
         light_volume_pass(lambda v: _real_time(v) and light_volume_on(v)),
         # The sky's light on the clouds and the ground, the ground's share under the clouds' shadow.

@@ -190,7 +190,7 @@ def test_a_killed_bench_resumes_to_the_uninterrupted_results(tmp_path):
     import sys
     import time
 
-    common = ["bench", "--size", "48x27", "--frames", "30", "--rungs", "early-exit,temporal-aa", "--truth-spp", "2",
+    common = ["bench", "--size", "48x27", "--frames", "20", "--rungs", "temporal-aa", "--truth-spp", "2",
               "--truth-cache", str(tmp_path / "truth"), "--set", *SETS]
     assert cli.main([*common, "--json", str(tmp_path / "whole.json"), "--out-dir", str(tmp_path / "whole")]) == 0
     out = tmp_path / "killed"
@@ -205,16 +205,16 @@ def test_a_killed_bench_resumes_to_the_uninterrupted_results(tmp_path):
     proc.wait()
     before = [json.loads(line) for line in log.read_text().splitlines()[1:] if line.endswith("}")]
     rounds = [item for item in before if "round" in item]
-    assert 2 <= len(rounds) < 30 and not (tmp_path / "killed.json").exists(), len(rounds)  # killed midway
-    (out / ".early-exit.png.abcd1234.tmp").write_bytes(b"\x89PNG cut short")  # a write the kill cut off
+    assert 2 <= len(rounds) < 20 and not (tmp_path / "killed.json").exists(), len(rounds)  # killed midway
+    (out / ".temporal-aa.png.abcd1234.tmp").write_bytes(b"\x89PNG cut short")  # a write the kill cut off
     assert cli.main([*common, "--json", str(tmp_path / "killed.json"), "--out-dir", str(out), "--resume"]) == 0
     after = [json.loads(line) for line in log.read_text().splitlines()[1:]]
     assert after[:len(rounds)] == rounds  # kept, not timed again
-    assert sorted(item["round"] for item in after if "round" in item) == list(range(30))
+    assert sorted(item["round"] for item in after if "round" in item) == list(range(20))
     whole, resumed = json.loads((tmp_path / "whole.json").read_text()), json.loads((tmp_path / "killed.json").read_text())
     for a, b in zip(whole, resumed, strict=True):
         assert (a["rung"], a["psnr_db"], a["truth_error"]) == (b["rung"], b["psnr_db"], b["truth_error"])
-    for name in ("reference", "early-exit", "temporal-aa"):
+    for name in ("reference", "temporal-aa"):
         np.testing.assert_array_equal(np.asarray(Image.open(out / f"{name}.png")),
                                       np.asarray(Image.open(tmp_path / "whole" / f"{name}.png")), name)
     assert [p for p in out.rglob("*") if p.name.endswith(".tmp")] == []

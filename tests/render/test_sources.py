@@ -38,7 +38,7 @@ def validate(binary: str, text: str, stage: str, tmp_path) -> subprocess.Complet
 
 
 def test_the_library_has_its_entry_shaders():
-    assert len(ENTRIES) == 25 and "render/clouds.frag" in ENTRIES and "render/clouds_cells.vert" in ENTRIES
+    assert len(ENTRIES) == 24 and "render/clouds.frag" in ENTRIES and "render/clouds_cells.vert" in ENTRIES
 
 
 @pytest.mark.parametrize("shader", ENTRIES)
