@@ -27,10 +27,12 @@ PARAMS: tuple[Param, ...] = (
        "The sun's optical depth past the light march's end, from the cloud shadow map (one fetch): a low sun's ray "
        "crosses tens of kilometres of the layer, far beyond light_march_length (off: the march alone; no effect "
        "without cloud_shadows or outside the map's region).", kind="define"),
-    param("far_field", "bool", True, "march",
+    param("far_field", "bool", False, "march",
        "The layer beyond max_distance, out to where each ray leaves it (at most 300 km), in three long steps of the "
        "density without its detail, lit through the cloud shadow maps: a deck reaches the horizon whatever "
-       "max_distance is (off: the clouds end at max_distance).", kind="define"),
+       "max_distance is (off: the clouds end at max_distance). Off by default: on broken clouds its three steps "
+       "are coarse against the truth (the cumulus view's single scattering 4.4 % -> 14.1 % off); the decks' "
+       "presets turn it on.", kind="define"),
     param("lod", "bool", True, "march",
        "Level of detail by distance: the noise is read from pre-filtered (mipmap) levels chosen from the sample's "
        "footprint (the pixel's width and the step's length), the detail fades to its mean where its cells are smaller "

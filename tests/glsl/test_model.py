@@ -166,9 +166,8 @@ _SCENE["truth_max_iterations"] = {"truth_max_iterations": 256}
 # Full detail at every distance: at 48x27 a pixel spans the detail's cells from 5 km on, where the
 # level of detail reads the detail's mean in every light sample.
 _SCENE["light_detail_steps"] = {"lod": False}
-# The fast settings turn the far shadow map and the far field off (tests/helpers/render.py): on in their base.
+# The fast settings turn the far shadow map off (tests/helpers/render.py): on in its base.
 _SCENE["far_shadows"] = {"far_shadows": True}
-_SCENE["far_field"] = {"far_field": True}
 
 
 def _requirements(p: schema.Param) -> dict:
