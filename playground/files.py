@@ -12,12 +12,15 @@ save can still be writing them.
 from __future__ import annotations
 
 import io
+import json
 import os
 import re
 import stat
+import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Mapping
 
 import numpy as np
 
@@ -173,3 +176,44 @@ def read_image(path: str | Path, most: tuple[int, int], what: str):
         raise PlaygroundError(f"{where}: {what} is {size}; at most {most[0]}x{most[1]} is read") from None
     except (UnidentifiedImageError, OSError, SyntaxError, ValueError) as exc:
         raise PlaygroundError(f"{where}: not a readable image for {what} ({' '.join(str(exc).split())[:120]})") from None
+
+
+# -- logs kept as they are made: JSON lines under a key ------------------------------------------------
+
+def start_log(path: str | Path, key: str, what: str) -> None:
+    """A new log at ``path`` (atomically): one line holding ``key``, the text of what its lines depend on."""
+    atomic_write(path, (json.dumps({"key": key}) + "\n").encode(), what=what)
+
+
+def read_log(path: str | Path, key: str, other: str) -> list[dict] | None:
+    """The items of the log at ``path`` written under ``key``, each line parsed (a line a kill cut short is
+    dropped), or None where there is none or it was written under another key (then one line on stderr:
+    "--resume: PATH <other>; starting afresh")."""
+    path = Path(path)
+    try:
+        lines = path.read_text().splitlines()
+        head = json.loads(lines[0])["key"] if lines else None
+    except (OSError, ValueError, KeyError, TypeError):
+        head = None
+    if head != key:
+        if path.exists():
+            print(f"playground: --resume: {display_path(path)} {other}; starting afresh", file=sys.stderr)
+        return None
+    items = []
+    for line in lines[1:]:
+        try:
+            item = json.loads(line)
+        except ValueError:
+            continue  # the last line of a killed run, cut short
+        if isinstance(item, dict):
+            items.append(item)
+    return items
+
+
+def append_log(path: str | Path, item: Mapping) -> None:
+    """One item more at the end of the log, on disk before this returns."""
+    with open(path, "a") as f:
+        f.write(json.dumps(item) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
+

@@ -12,16 +12,13 @@ truth is in the truth cache already. A log of another key, or a line a kill cut 
 
 from __future__ import annotations
 
-import json
-import os
-import sys
 from pathlib import Path
 from typing import Mapping
 
 import numpy as np
 
 from ..cache import Expect, key_text, read_entry, write_entry
-from ..files import atomic_write, display_path
+from ..files import append_log, read_log, start_log
 
 
 class BenchLog:
@@ -34,37 +31,21 @@ class BenchLog:
         self.rounds: dict[int, list[tuple[float, float]]] = {}
         #: rung names whose images the log holds
         self.images: set[str] = set()
-        if resume and self._read():
+        items = read_log(self.path, self.text, "is the log of another bench") if resume else None
+        if items is None:
+            start_log(self.path, self.text, f"the bench log {self.path}")
             return
-        atomic_write(self.path, (json.dumps({"key": self.text}) + "\n").encode(), what=f"the bench log {self.path}")
-
-    def _read(self) -> bool:
-        try:
-            lines = self.path.read_text().splitlines()
-            head = json.loads(lines[0])["key"] if lines else None
-        except (OSError, ValueError, KeyError, TypeError):
-            head = None
-        if head != self.text:
-            if self.path.exists():
-                print(f"playground: --resume: {display_path(self.path)} is the log of another bench; starting afresh",
-                      file=sys.stderr)
-            return False
-        for line in lines[1:]:
+        for item in items:
             try:
-                item = json.loads(line)
                 if "round" in item:
                     self.rounds[int(item["round"])] = [(float(w), float(q)) for w, q in item["times"]]
                 else:
                     self.images.add(str(item["image"]))
             except (ValueError, KeyError, TypeError):
-                continue  # the last line of a killed run, cut short
-        return True
+                continue
 
     def _append(self, item: dict) -> None:
-        with open(self.path, "a") as f:
-            f.write(json.dumps(item) + "\n")
-            f.flush()
-            os.fsync(f.fileno())
+        append_log(self.path, item)
 
     def add_round(self, number: int, times: list[tuple[float, float]]) -> None:
         self._append({"round": number, "times": [list(t) for t in times]})

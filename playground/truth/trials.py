@@ -11,14 +11,11 @@ read (the first with one line on stderr).
 
 from __future__ import annotations
 
-import json
-import os
-import sys
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
 from ..cache import key_text
-from ..files import atomic_write, display_path
+from ..files import append_log, read_log, start_log
 
 
 class TrialLog:
@@ -28,28 +25,15 @@ class TrialLog:
         self.path, self.key = Path(path), key_text(key)
         self.known: dict[tuple[float, ...], float] = {}
         self.replayed = 0
-        if resume and self._read():
+        items = read_log(self.path, self.key, "holds the trials of another search") if resume else None
+        if items is None:
+            start_log(self.path, self.key, f"the trial log {self.path}")
             return
-        atomic_write(self.path, (json.dumps({"key": self.key}) + "\n").encode(), what=f"the trial log {self.path}")
-
-    def _read(self) -> bool:
-        try:
-            lines = self.path.read_text().splitlines()
-            head = json.loads(lines[0])["key"] if lines else None
-        except (OSError, ValueError, KeyError, TypeError):
-            head = None
-        if head != self.key:
-            if self.path.exists():
-                print(f"playground: --resume: {display_path(self.path)} holds the trials of another search; "
-                      "starting afresh", file=sys.stderr)
-            return False
-        for line in lines[1:]:
+        for trial in items:
             try:
-                trial = json.loads(line)
                 self.known[tuple(map(float, trial["x"]))] = float(trial["score"])
             except (ValueError, KeyError, TypeError):
-                continue  # the last line of a killed run, cut short
-        return True
+                continue
 
     def score(self, x: Sequence[float], compute: Callable[[], float]) -> float:
         """The score of the point ``x``: from the log, or computed and appended to it."""
@@ -58,9 +42,6 @@ class TrialLog:
             self.replayed += 1
             return self.known[point]
         value = float(compute())
-        with open(self.path, "a") as f:
-            f.write(json.dumps({"x": list(point), "score": value}) + "\n")
-            f.flush()
-            os.fsync(f.fileno())
+        append_log(self.path, {"x": list(point), "score": value})
         self.known[point] = value
         return value

@@ -12,28 +12,22 @@ import pytest
 from playground import presets, schema
 from playground.render.still import render_still
 
+from helpers.march import camera_rays
 from helpers.render import renderer
 
 SIZE = (640, 360)
 
 
 def horizon_row(values, size) -> int:
-    """The first row (from the top) whose centre column's view ray meets the ground, from the camera as
-    glsl/render/camera.glsl makes its rays and the planet's curve (the horizon dips below level)."""
-    pos, target = np.array(values["camera_position"], float), np.array(values["camera_target"], float)
-    forward = (target - pos) / np.linalg.norm(target - pos)
-    right = np.cross(forward, [0.0, 1.0, 0.0])
-    right /= np.linalg.norm(right)
-    up = np.cross(right, forward)
-    half = math.tan(math.radians(values["fov"]) / 2)
-    radius = values["planet_radius"]
-    dip = math.acos(radius / (radius + pos[1]))
-    for row in range(size[1]):
-        y = (1.0 - 2.0 * (row + 0.5) / size[1]) * half
-        d = forward + y * up
-        if math.asin(d[1] / np.linalg.norm(d)) < -dip:
-            return row
-    raise AssertionError("no ground in view")
+    """The first row (from the top) whose centre column's view ray meets the ground: the rays as
+    glsl/render/camera.glsl makes them (helpers.march.camera_rays) against the planet's curve (the horizon
+    dips below level)."""
+    radius, height = values["planet_radius"], values["camera_position"][1]
+    dip = math.acos(radius / (radius + height))
+    column = camera_rays(values, size)[::-1, size[0] // 2]  # row 0 at the top
+    below = np.nonzero(np.arcsin(column[:, 1]) < -dip)[0]
+    assert below.size, "no ground in view"
+    return int(below[0])
 
 
 def blue_over_red(image: np.ndarray, rows: range) -> float:
