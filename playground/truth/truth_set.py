@@ -122,7 +122,8 @@ class _Library:
 
 
 def code_hash(values: Mapping[str, Any], library) -> str:
-    """The hash of the shader files a scene's truth reads."""
+    """The hash of the shader files a scene's truth reads (compare.truth_key's "shaders"), from a renderer's
+    library or this process's (_Library)."""
     return library.sources_hash(*[{**values, "render_mode": "path-traced", **c} for c in TRUTH_TERMS.values()])
 
 
@@ -151,9 +152,8 @@ def trace_scene(changes: Mapping[str, Any], size: tuple[int, int], spp: int, bac
     render_still(renderer, {**values, **CONVERGED_MARCH, "render_mode": "real-time", "view": "single",
                             "light_sources": "sun"}, size, spp=1)
     alpha = renderer.read_float("resolved")[..., 3].copy()
-    return {"arrays": truth_arrays(halves, cut), "alpha": alpha, "shaders": renderer.sources_hash(
-        *[{**values, "render_mode": "path-traced", **c} for c in TRUTH_TERMS.values()]),
-        "seconds": time.perf_counter() - start}
+    return {"arrays": truth_arrays(halves, cut), "alpha": alpha, "shaders": code_hash(values, renderer),
+            "seconds": time.perf_counter() - start}
 
 
 def noise(halves: Mapping[str, tuple], alpha: np.ndarray, block: int = BLOCK) -> dict[str, dict[str, float]]:
