@@ -7,6 +7,8 @@
 ``playground tour``          the guided tour of the technique in the window; ``--render DIR`` writes its pictures,
                              ``--notebook FILE`` writes it as a Jupyter notebook
 ``playground bench``         the optimisation ladder, timed
+``playground motion``        the picture in motion along scripted camera and sun paths, against each pose's
+                             converged image (playground/bench/motion.py)
 ``playground figures``       the talk's figures as PNG (the optional extra ``figures``)
 ``playground compare``       the real-time image against the path-traced truth, term by term
 ``playground fit``           the octaves' a, b, c fitted to the truth; writes a preset
@@ -108,6 +110,18 @@ def build_parser() -> argparse.ArgumentParser:
     _add_truth_cache(bench)
     bench.add_argument("--resume", action="store_true", help="go on from what a killed run of the same bench left in "
                        "--out-dir (its timed rounds and converged images, in bench.log.jsonl and resume/)")
+
+    motion = sub.add_parser("motion", help="the picture in motion along a scripted path, frame by frame against "
+                            "the converged image of each pose")
+    _add_scene_options(motion)
+    motion.add_argument("--path", default="all", metavar="NAME[,NAME...]",
+                        help="orbit, fly-through, sun-sweep, fast-pan, or all (default all)")
+    motion.add_argument("--size", default="1280x720", help="render size WxH (default 1280x720)")
+    motion.add_argument("--fps", default="30", help="the simulated frame rate (default 30)")
+    motion.add_argument("--every", default="1", metavar="K", help="compare every K-th moving frame (default 1)")
+    motion.add_argument("--no-budget", action="store_true",
+                        help="every frame at the values' own level, as a GPU renders it (default: the window's budget)")
+    motion.add_argument("--json", metavar="FILE", help="write each path's figures and its frames as JSON")
 
     figures = sub.add_parser("figures", help="draw the talk's figures from the project's own code, as PNG")
     figures.add_argument("--out", default=str(DEFAULT_OUT), metavar="DIR", help=f"folder for NAME.png (default {DEFAULT_OUT})")
@@ -297,6 +311,12 @@ def cmd_bench(args) -> int:
     from .bench.ladder import run_bench
 
     return run_bench(args)
+
+
+def cmd_motion(args) -> int:
+    from .bench.motion import run_motion_command
+
+    return run_motion_command(args)
 
 
 def cmd_figures(args) -> int:

@@ -9,14 +9,17 @@
 // from another camera position (the camera moved, and the host kept the history:
 // Renderer.reprojection), x_j is where that camera saw the current pixel's cloud
 // point, c + v depth(x), and the value read there is clamped to the current
-// frame's 3x3 neighbourhood, so that what the move uncovers does not ghost.
+// frame's 3x3 neighbourhood, so that what the move uncovers does not ghost:
+// to its min-max box (history_clip = min-max), or to the box's part within one
+// standard deviation of the neighbourhood's mean (variance, the default), per channel.
 // A frame that did not see the point is left out of the mean.
 //
 // The host compiles one variant per window length (TAA_FRAMES) and for whether any
 // frame needs reprojecting (REPROJECT): a software rasteriser runs every branch of
 // a shader whose lanes disagree, so the still window must cost no more than its reads.
 //
-// Reference: B. Karis, "High Quality Temporal Supersampling", SIGGRAPH 2014.
+// References: B. Karis, "High Quality Temporal Supersampling", SIGGRAPH 2014;
+// M. Salvi, "An Excursion in Temporal Supersampling", GDC 2016 (variance clipping).
 
 #include "params.glsl"
 #include "reprojection.glsl"
@@ -79,12 +82,21 @@ void main() {
     if (u_anyMoved) {
         neighbourhoodMin = vec4(1e30);
         neighbourhoodMax = vec4(-1e30);
+        vec4 sum1 = vec4(0.0), sum2 = vec4(0.0);
         for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) {
                 vec4 v = fetchCurrent(pixel + ivec2(dx, dy));
                 neighbourhoodMin = min(neighbourhoodMin, v);
                 neighbourhoodMax = max(neighbourhoodMax, v);
+                sum1 += v;
+                sum2 += v * v;
             }
+#if HISTORY_CLIP == HISTORY_CLIP_VARIANCE
+        vec4 mean = sum1 / 9.0;
+        vec4 sigma = sqrt(max(sum2 / 9.0 - mean * mean, 0.0));
+        neighbourhoodMin = max(neighbourhoodMin, mean - sigma);
+        neighbourhoodMax = min(neighbourhoodMax, mean + sigma);
+#endif
         vec2 uv = gl_FragCoord.xy * u_renderScale / u_resolution;
         vec3 ray = cameraRayOf(u_cameraPosition, u_cameraTarget, u_fov, uv);
         cloudPoint = u_cameraPosition + ray * texelFetch(u_depth, pixel, 0).r;

@@ -168,6 +168,7 @@ _SCENE["truth_max_iterations"] = {"truth_max_iterations": 256}
 _SCENE["light_detail_steps"] = {"lod": False}
 # The fast settings turn the far shadow map off (tests/helpers/render.py): on in its base.
 _SCENE["far_shadows"] = {"far_shadows": True}
+_SCENE["weather_size"] = {"space_skipping": False}  # its changed size is no multiple of the skipping's cells
 
 
 def _requirements(p: schema.Param) -> dict:
@@ -179,7 +180,7 @@ def _requirements(p: schema.Param) -> dict:
 #: (tests/window/test_budget.py checks it), and
 #: the bounded height, which leaves out only steps that find no cloud (tests/render/test_height_bound.py), and the
 #: ground cull, which leaves out only rays that meet no layer (tests/render/test_ground_cull.py).
-_IMAGE_UNCHANGED = ("target_frame_ms", "height_bound", "ground_cull")
+_IMAGE_UNCHANGED = ("target_frame_ms", "height_bound", "ground_cull", "history_clip")
 
 
 #: the unchanged image of each base view, rendered once: most parameters share one (a frame is a function
