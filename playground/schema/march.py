@@ -45,7 +45,7 @@ PARAMS: tuple[Param, ...] = (
        "Skip low-density samples: cheap density first, detail noise and lighting only where there is cloud, "
        "long steps through empty space and a step back on entering cloud (off: full density and lighting at every step).",
        kind="define"),
-    param("space_skipping", "bool", False, "march",
+    param("space_skipping", "bool", True, "march",
        "Empty space in one step: where a coarse map of upper bounds of the coverage and the height profile's bound "
        "say a cell of the map holds no cloud along the ray, the march jumps to the cell's boundary (off: long "
        "steps through all of it).", kind="define", requires={"skip_empty": (True,)}),
@@ -65,7 +65,7 @@ PARAMS: tuple[Param, ...] = (
        "erode by its mean (Schneider's cheap light samples). A define: a loop of a constant count is unrolled into "
        "straight code, which a software rasteriser runs once a sample where a loop of a uniform count costs it "
        "a pass more.", 0, 32, kind="define", requires={"skip_empty": (True,)}),
-    param("light_volume", "bool", False, "march",
+    param("light_volume", "bool", True, "march",
        "Light in one fetch: the optical depth toward the sun past the light march's first light_detail_steps "
        "steps is read from a few slices through the layer's height over everything the camera sees, built "
        "once per change of the clouds or the sun (off: every lit sample marches all its light steps).",
@@ -90,6 +90,11 @@ PARAMS: tuple[Param, ...] = (
        "Unified temporal anti-aliasing: frames N of the sliding window, each weighted 1/N; frame k samples "
        "N-rooks cell k of the pixel and sub-segment k of each step (1: no temporal anti-aliasing).", 1, MAX_TAA_FRAMES,
        kind="host"),
+    param("history_clip", "choice", "variance", "march",
+       "How the window's reprojected frames are kept to what the current frame shows around a pixel: variance "
+       "(clipped to the 3x3 neighbourhood's mean +- one standard deviation, inside its min-max box; Salvi 2016) "
+       "or min-max (clamped to the neighbourhood's box; Karis 2014). The tighter box leaves less of a moved "
+       "picture behind (playground motion's ghost figure).", kind="define", choices=("variance", "min-max")),
     param("blue_noise", "bool", True, "march",
        "Blue-noise jitter: b1, b2 offset the sample inside the pixel, b3 inside each segment "
        "(off: the centres of the N-rooks cell and of the sub-segment)."),

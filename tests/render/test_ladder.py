@@ -214,7 +214,8 @@ def test_the_variable_step_grows_with_distance(model):
 #: skip at 0.05 moves the image by 0.0031 RMSE: the billowed detail leaves more thin cloud to skip).
 PLAIN = dict(step_size=60.0, max_steps=2000, max_distance=30000.0, taa_frames=1, blue_noise=False,
              step_growth=0.0, early_exit_transmittance=0.0, skip_empty=False, skip_density=0.0,
-             light_detail_steps=32, atmosphere=False, cloud_shadows=False, **PLAIN_MODEL)
+             light_detail_steps=32, atmosphere=False, cloud_shadows=False, space_skipping=False,
+             light_volume=False, **PLAIN_MODEL)
 
 
 def change(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
