@@ -37,8 +37,9 @@ PARAMS: tuple[Param, ...] = (
        "How a reduced clouds pass is upsampled: bilinear (the nearest to the full-resolution image, and the "
        "cheapest), Catmull-Rom, or edge-aware (a joint bilateral on transmittance that keeps cloud edges sharpest).",
        kind="define", choices=("bilinear", "catmull-rom", "edge-aware"), requires={"render_scale": ("half", "quarter")}),
-    param("target_frame_ms", "float", 100.0, "output",
-       "The live window's frame time to hold while the view moves: it lowers the render scale, then its own "
-       "resolution, until a frame fits, and back to full quality once nothing moves (0: always full quality; "
-       "renders and the bench ignore it).", 0.0, 2000.0, unit="ms", kind="host"),
+    param("target_frame_ms", "float", 33.0, "output",
+       "The live window's frame time to hold while the picture moves (a drag, a slider, the wind playing): it "
+       "lowers the render scale, then its own resolution, until a frame fits, and goes back to full quality "
+       "once nothing moves (33 ms: 30 frames a second; 0: always full quality; renders and the bench ignore "
+       "it).", 0.0, 2000.0, unit="ms", kind="host"),
 )

@@ -47,7 +47,9 @@ from .. import GLSL_ROOT, PRESETS_ROOT, presets, schema
 from ..errors import PlaygroundError
 from ..files import remove_stale_temporaries
 from ..gpu.sources import ShaderError
+from ..render.path_tracer import traces
 from ..render.renderer import Renderer
+from ..render.upscale import frames_to_converge
 from ..teach.tour import Chapter
 from ..watch import Settler
 from .budget import FrameBudget
@@ -130,6 +132,10 @@ class App:
         # A shader edit whose frame would take longer than this is refused (F5 runs it anyway).
         self.renderer.frame_limit_s = frame_limit_s
         self._scene: moderngl.Framebuffer | None = None
+        #: what the scene was last rendered from (its values, size, time and painted layer), and how many
+        #: frames in a row were rendered from the same: a converged still view is shown, not rendered again
+        self._shown: tuple | None = None
+        self._same_frames = 0
         self.panel = Panel(self)
         self.painter = Painter(self)  # before the preset, which brings its painted layer
         self.truth_readout = TruthReadout(self)
@@ -258,9 +264,25 @@ class App:
         texture.repeat_x = texture.repeat_y = False
         return self.ctx.framebuffer([texture])
 
+    def _converged(self, size: tuple[int, int], values: Mapping[str, Any]) -> bool:
+        """Whether the scene already shows ``values`` at ``size``, converged: the same values, size, time and
+        painted layer for a whole temporal window of frames, no program rebuilt since, and no path tracer
+        refining. Rendering it again would draw the same pixels (each slot of the window again with its own
+        jitter), so a still view costs the panel alone."""
+        shown = (dict(values), size, self.time, self.renderer.paint)
+        same = (self._shown is not None and self._scene is not None and self.render_error is None
+                and shown[1:3] == self._shown[1:3] and shown[3] is self._shown[3] and shown[0] == self._shown[0])
+        self._same_frames = self._same_frames + 1 if same else 0
+        self._shown = shown
+        return same and self._same_frames >= frames_to_converge(values) and not traces(values)
+
     def _render_scene(self, size: tuple[int, int], values: Mapping[str, Any]) -> None:
-        """Render ``values`` (the frame budget's level of them) into the scene target; on failure keep
-        the last good scene."""
+        """Render ``values`` (the frame budget's level of them) into the scene target as the temporal
+        window's next frame; on failure keep the last good scene. A converged still view is kept as it is
+        (:meth:`_converged`), and the window's next frame stays the one after the last rendered."""
+        if self._converged(size, values):
+            return
+        self.frame += 1
         target = self._scene_target(size)
         attempts = [values]
         if self._good_defines is not None:
@@ -268,7 +290,7 @@ class App:
         error = None
         for values in attempts:
             try:
-                self.renderer.render(values, size, time=self.time, frame=self.frame, output=target)
+                self.renderer.render(values, size, time=self.time, frame=self.frame - 1, output=target)
             except (PlaygroundError, moderngl.Error) as exc:
                 error = error or exc
                 continue
@@ -310,6 +332,7 @@ class App:
 
         if self.renderer.programs.poll():
             self.reload_log.append({"built": time.perf_counter()})
+            self._shown = None  # new programs: the next frame renders
         self.session.poll()
 
         size = self.framebuffer_size()
@@ -327,7 +350,7 @@ class App:
         else:
             self.panel.rects.clear()
 
-        level = self.budget.plan(self.values)
+        level = self.budget.plan(self.values, changing=self.playing and self.speed != 0.0)
         self._render_scene(level.size(size), level.apply(self.values))
         self.budget.done(self.renderer.history_length >= int(self.values["taa_frames"]))
         if self.show_panel:
@@ -352,7 +375,6 @@ class App:
 
         if self.reload_log and "drawn" not in self.reload_log[-1]:
             self.reload_log[-1]["drawn"] = time.perf_counter()
-        self.frame += 1
         self.times.add(start, self.renderer.timings)
         return True
 

@@ -10,8 +10,9 @@ it renders the values as they are again, and the temporal window converges at
 full quality. The levels lower the clouds pass's ``render_scale`` first, then the
 resolution of the whole frame, which the window stretches to its size: the
 present pass alone costs more than 100 ms at 1280x720 there. With them go the
-view's atmosphere tables (``table_scale``) and the shadow map, which a moving
-camera rebuilds every frame (200 ms at full size there). Where every frame
+view's atmosphere tables (``table_scale``), the shadow map and the light volume,
+which a moving camera rebuilds every frame (the shadow map 200 ms at full size there; the light
+volume's 256-texel slices 45 ms of a quarter-level frame, `benchmarks/default_cost.py --moving`). Where every frame
 fits the target (a GPU) the first level is always chosen and nothing changes.
 
 The clock is injectable (:attr:`FrameBudget.clock`), so that tests give frame
@@ -35,6 +36,8 @@ OUTPUT_DIVISORS = (1, 2, 4)
 CLOUDS_PIXEL_WEIGHT = 10.0
 #: Fewest texels per side of the shadow map at a coarse level.
 SHADOW_MAP_MIN = 16
+#: Fewest texels per side of the light volume's slices at a coarse level.
+LIGHT_VOLUME_MIN = 32
 #: Weight of the newest frame time in a level's running estimate.
 SMOOTHING = 0.5
 #: Seconds after which a level's own measurement gives way to the prediction from the other levels, so
@@ -56,11 +59,13 @@ class Level:
         return (-(-window[0] // self.divisor), -(-window[1] // self.divisor))
 
     def apply(self, values: Mapping[str, Any]) -> dict[str, Any]:
-        """The values this level renders: the scales replaced, the shadow map's side divided like the tables'."""
+        """The values this level renders: the scales replaced, the shadow map's side and the light volume's
+        divided like the tables' (both follow the camera, so a moving view makes them anew every frame)."""
         shrink = RENDER_SCALES[self.table_scale] // RENDER_SCALES[values["table_scale"]]
-        side = max(SHADOW_MAP_MIN, values["shadow_map_size"] // shrink)
+        side = lambda name, least: min(max(least, values[name] // shrink), values[name])  # noqa: E731
         return {**values, "render_scale": self.render_scale, "table_scale": self.table_scale,
-                "shadow_map_size": min(side, values["shadow_map_size"])}
+                "shadow_map_size": side("shadow_map_size", SHADOW_MAP_MIN),
+                "light_volume_size": side("light_volume_size", LIGHT_VOLUME_MIN)}
 
     def relative_cost(self) -> float:
         """Cost of a frame relative to a full-resolution frame's present pass (the predictor's model)."""
@@ -113,13 +118,14 @@ class FrameBudget:
         self._started: float | None = None  # when the frame being timed began
         self._target = 0.0
 
-    def plan(self, values: Mapping[str, Any]) -> Level:
-        """The level of the frame about to be rendered from ``values``."""
+    def plan(self, values: Mapping[str, Any], changing: bool = False) -> Level:
+        """The level of the frame about to be rendered from ``values``; ``changing``: the picture changes
+        though the values do not (the clock plays: the wind moves the clouds)."""
         now = self._now = self.clock()
         if self._started is not None:
             self._record(self.level, (now - self._started) * 1e3)
         self._started = now
-        if self._previous is not None and values != self._previous:
+        if changing or (self._previous is not None and values != self._previous):
             self._last_change = now
         self._previous = dict(values)
         ladder = levels(values)

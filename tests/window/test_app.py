@@ -423,3 +423,39 @@ def test_the_frame_budget_coarsens_a_moving_view_and_refines_a_still_one(make_ap
     # Measured 0.0 (the same values and frames); the first still frame (one of the N) 1.2, the
     # coarsest level stretched 8.8.
     assert np.abs(still[-1].astype(float) - before).mean() < 0.5
+
+
+def test_a_converged_still_view_is_shown_without_rendering_it_again(make_app):
+    """Once a whole temporal window was rendered from the same values, size, time and painted layer, the
+    window shows that scene and renders nothing (the pixels a new frame would draw are the same); any
+    change, the clock playing or a path tracer refining renders again."""
+    app = make_app(size=(96, 60))
+    calls = []
+    render = app.renderer.render
+    app.renderer.render = lambda *a, **k: calls.append(a[1]) or render(*a, **k)
+    n = app.values["taa_frames"]
+
+    def converge() -> np.ndarray:
+        image = [frames(app)[0] for _ in range(n + 1)][-1]
+        count = len(calls)
+        shown = [frames(app)[0] for _ in range(3)]
+        assert len(calls) == count and all(np.array_equal(s, image) for s in shown)
+        return image
+
+    converge()
+    count = len(calls)
+    app.set_param("coverage", 0.3)
+    frames(app)
+    assert len(calls) == count + 1
+    converged = converge()
+    count = len(calls)
+    # what a new frame would draw is the same: rendered again by force, the pixels do not change
+    app._shown = None
+    assert np.array_equal(frames(app)[0], converged) and len(calls) == count + 1
+    app.playing, app.speed = True, 1.0
+    frames(app, 2)
+    assert len(calls) == count + 3
+    app.playing = False
+    app.set_param("render_mode", "path-traced")
+    frames(app, n + 3)
+    assert len(calls) == count + 3 + n + 3

@@ -34,14 +34,15 @@ class SlowMachine:
         return ms
 
 
-def run(budget: FrameBudget, machine: SlowMachine, values: dict, frames: int, move: bool):
-    """``frames`` frames, the camera moved before each when ``move``; the (level, ms) of each."""
+def run(budget: FrameBudget, machine: SlowMachine, values: dict, frames: int, move: bool, playing: bool = False):
+    """``frames`` frames, the camera moved before each when ``move``, the clock playing when ``playing``;
+    the (level, ms) of each."""
     out = []
     for _ in range(frames):
         if move:
             x, y, z = values["camera_position"]
             values["camera_position"] = (x + 10.0, y, z)
-        level = budget.plan(values)
+        level = budget.plan(values, changing=playing)
         out.append((level, machine.render(level)))
         budget.done(converged=False)
     return out
@@ -83,7 +84,7 @@ class LoadedMachine(SlowMachine):
 def test_a_level_timed_under_a_passing_load_is_tried_again():
     machine = LoadedMachine()
     budget = FrameBudget(clock=machine)
-    values = schema.defaults()
+    values = {**schema.defaults(), "target_frame_ms": 100.0}  # the machines' times suit 100 ms
     run(budget, machine, values, 3, move=False)
     moved = run(budget, machine, values, 400, move=True)  # 16 s at 40 ms
     # quarter/2 timed at 290 ms (twice, EXPIRY_S apart), quarter/4 meanwhile; then quarter/2 again,
@@ -97,7 +98,7 @@ def test_a_level_timed_under_a_passing_load_is_tried_again():
 def test_still_returns_to_full_quality_within_the_hold_and_then_converges():
     machine = SlowMachine()
     budget = FrameBudget(clock=machine)
-    values = schema.defaults()
+    values = {**schema.defaults(), "target_frame_ms": 100.0}  # the machines' times suit 100 ms
     run(budget, machine, values, 2, move=False)
     run(budget, machine, values, 10, move=True)
     after = run(budget, machine, values, 8, move=False)
@@ -118,8 +119,22 @@ def test_target_zero_or_disabled_is_always_full_quality():
         assert {level for level, _ in run(budget, budget.clock, values, 6, move=True)} == {levels(values)[0]}
 
 
+def test_a_playing_clock_moves_the_picture_as_a_drag_does():
+    """The wind moves the clouds though no value changes: the window holds its target while it plays, and
+    returns to full quality once paused (a budget blind to the clock rendered 1.3 s frames while playing)."""
+    machine = SlowMachine()
+    budget = FrameBudget(clock=machine)
+    values = {**schema.defaults(), "target_frame_ms": 100.0}
+    run(budget, machine, values, 3, move=False)
+    playing = run(budget, machine, values, 20, move=False, playing=True)
+    assert all(level.divisor == 4 for level, _ in playing[-10:]) and budget.mode == "moving"
+    paused = run(budget, machine, values, 8, move=False)
+    assert paused[-1][0] == levels(values)[0]
+
+
 def test_levels_never_finer_than_the_values_and_shrink_the_shadow_map_like_the_tables():
-    values = {**schema.defaults(), "render_scale": "half", "table_scale": "full", "shadow_map_size": 256}
+    values = {**schema.defaults(), "render_scale": "half", "table_scale": "full", "shadow_map_size": 256,
+              "light_volume_size": 256}
     ladder = levels(values)
     assert [(lv.render_scale, lv.table_scale, lv.divisor) for lv in ladder] == [
         ("half", "full", 1), ("half", "half", 1), ("quarter", "quarter", 1), ("quarter", "quarter", 2),
@@ -127,4 +142,7 @@ def test_levels_never_finer_than_the_values_and_shrink_the_shadow_map_like_the_t
     assert ladder[0].apply(values) == values
     assert ladder[1].apply(values)["shadow_map_size"] == 128
     assert ladder[-1].apply(values)["shadow_map_size"] == 64
+    # the light volume follows the camera too: its slices shrink alike, never below 32 texels
+    assert [lv.apply(values)["light_volume_size"] for lv in ladder] == [256, 128, 64, 64, 64]
+    assert ladder[-1].apply({**values, "light_volume_size": 64})["light_volume_size"] == 32
     assert ladder[-1].size((1280, 720)) == (320, 180) and ladder[-1].size((257, 161)) == (65, 41)

@@ -52,7 +52,7 @@ def test_playground_tour_opens_at_chapter_1_and_page_down_reaches_the_last_with_
 
     def step(self):
         held.clear()
-        if self.frame % 2 == 1:  # odd frames: Page Down goes down (even frames: it is up again)
+        if len(seen) % 2 == 1:  # odd steps: Page Down goes down (even steps: it is up again)
             held.add(glfw.KEY_PAGE_DOWN)
         drawn = real_step(self)
         seen.append((self.tour.index, self.renderer.last_values, self.renderer.bindings()[0]))
@@ -62,7 +62,7 @@ def test_playground_tour_opens_at_chapter_1_and_page_down_reaches_the_last_with_
     monkeypatch.setattr(window.App, "__init__", init)
     monkeypatch.setattr(window.App, "step", step)
     frames = 2 * n + 2  # two more presses past the last chapter
-    monkeypatch.setattr(window.App, "should_close", property(lambda self: self.frame >= frames))
+    monkeypatch.setattr(window.App, "should_close", property(lambda self: len(seen) >= frames))
     assert cli.main(["tour", "--size", "64x40"]) == 0
     (app,) = opened
     assert [index for index, _, _ in seen] == [min((f + 1) // 2, n - 1) for f in range(frames)]
