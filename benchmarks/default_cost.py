@@ -4,9 +4,9 @@ defaults, in one process, interleaved, each case a renderer of its own with its 
     taskset -c 0 env LP_NUM_THREADS=1 python3 benchmarks/default_cost.py [--preset NAME] [--rounds N]
     python3 benchmarks/default_cost.py --moving --size 1280x720 --level -1   # the window's coarsest level, moving
 
-"old" is the preset with ``light_volume`` and ``space_skipping`` off (the defaults before they were on:
-CHANGELOG.md),
-"new" the preset as it is; "+upscale" adds ``temporal_upscale``, which the motion measure keeps off
+"old" is the preset with ``light_volume`` off (the default before it was on: CHANGELOG.md), "+space" with
+``space_skipping`` on besides (which measured no gain here and stays off), "new" the preset as it is;
+"+upscale" adds ``temporal_upscale``, which the motion measure keeps off
 (docs/performance.md, "The picture in motion"). Prints the median of each and the ratio to "old".
 ``--moving`` orbits the camera by a quarter of a degree a frame, as a drag does (the window reprojects,
 and whatever follows the camera is made again); ``--level I`` renders the frame budget's level I of the
@@ -30,10 +30,10 @@ from playground.render.renderer import Renderer
 from playground.render.upscale import frames_to_converge
 
 CASES = {
-    "old": {"light_volume": False, "space_skipping": False},
-    "+space": {"light_volume": False},
-    "+light": {"space_skipping": False},
+    "old": {"light_volume": False},
+    "+space": {"light_volume": False, "space_skipping": True},
     "new": {},
+    "new+space": {"space_skipping": True},
     "+upscale": {"temporal_upscale": True},
 }
 

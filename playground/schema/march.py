@@ -45,7 +45,7 @@ PARAMS: tuple[Param, ...] = (
        "Skip low-density samples: cheap density first, detail noise and lighting only where there is cloud, "
        "long steps through empty space and a step back on entering cloud (off: full density and lighting at every step).",
        kind="define"),
-    param("space_skipping", "bool", True, "march",
+    param("space_skipping", "bool", False, "march",
        "Empty space in one step: where a coarse map of upper bounds of the coverage and the height profile's bound "
        "say a cell of the map holds no cloud along the ray, the march jumps to the cell's boundary (off: long "
        "steps through all of it).", kind="define", requires={"skip_empty": (True,)}),

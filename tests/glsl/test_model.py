@@ -168,7 +168,6 @@ _SCENE["truth_max_iterations"] = {"truth_max_iterations": 256}
 _SCENE["light_detail_steps"] = {"lod": False}
 # The fast settings turn the far shadow map off (tests/helpers/render.py): on in its base.
 _SCENE["far_shadows"] = {"far_shadows": True}
-_SCENE["weather_size"] = {"space_skipping": False}  # its changed size is no multiple of the skipping's cells
 
 
 def _requirements(p: schema.Param) -> dict:
