@@ -26,13 +26,19 @@ def near_texel(values: Mapping[str, Any]) -> float:
     return float(values["light_volume_near"]) * light_volume_warp(values) * 2.0 / int(values["light_volume_size"])
 
 
+#: The region's centre moves in steps of this many central texels: a camera moving across the map rebuilds
+#: the volume once a step rather than at every texel (an orbit at 1280x720: once in about nine frames),
+#: and sits at most this many of its finest texels off the centre, where they are still about as fine.
+ORIGIN_STEP_TEXELS = 8
+
+
 def light_volume_origin(values: Mapping[str, Any]) -> tuple[float, float]:
-    """The region's centre: the camera's (x, z) snapped to the volume's central texels, so that the volume
-    does not swim as the camera moves and, a cached pass keyed on what it reads, is rebuilt only when it
-    moves."""
-    texel = near_texel(values)
+    """The region's centre: the camera's (x, z) snapped to a grid of ORIGIN_STEP_TEXELS central texels, so
+    that the volume does not swim as the camera moves and, a cached pass keyed on what it reads, is rebuilt
+    only when the camera crosses a step."""
+    step = near_texel(values) * ORIGIN_STEP_TEXELS
     x, _, z = values["camera_position"]
-    return (math.floor(x / texel) * texel, math.floor(z / texel) * texel)
+    return (math.floor(x / step) * step, math.floor(z / step) * step)
 
 
 def light_volume_on(values: Mapping[str, Any]) -> bool:

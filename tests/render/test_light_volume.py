@@ -64,8 +64,8 @@ def test_the_volume_gives_the_direct_marchs_optical_depth_toward_the_sun(band, b
         (dt.mean(), np.percentile(dt, 95), relative)
 
 
-def test_the_volume_reaches_every_sample_and_its_centre_follows_the_camera_by_whole_texels():
-    from playground.render.light_volume import light_volume_origin
+def test_the_volume_reaches_every_sample_and_its_centre_follows_the_camera_by_whole_steps():
+    from playground.render.light_volume import ORIGIN_STEP_TEXELS, light_volume_origin
     from playground.schema import light_volume_warp
 
     values = fast_values(**VOLUME)
@@ -73,8 +73,11 @@ def test_the_volume_reaches_every_sample_and_its_centre_follows_the_camera_by_wh
     assert a * (np.exp(big_l) - 1.0) == pytest.approx(values["max_distance"], rel=1e-12)  # s = 1: max_distance
     texel = near_texel(values)
     assert texel == pytest.approx(2.0 * a * big_l / values["light_volume_size"])  # dx/ds at 0, times 2 / size
-    moved = fast_values(**{**VOLUME, "camera_position": (0.4 * texel, 800.0, -2.6 * texel)})
-    assert light_volume_origin(moved) == pytest.approx((0.0, -3.0 * texel))
+    step = ORIGIN_STEP_TEXELS * texel  # the centre moves in whole steps of texels, not with every move
+    moved = fast_values(**{**VOLUME, "camera_position": (0.4 * step, 800.0, -2.6 * step)})
+    assert light_volume_origin(moved) == pytest.approx((0.0, -3.0 * step))
+    nudged = fast_values(**{**VOLUME, "camera_position": (0.4 * step + 3.0 * texel, 800.0, -2.6 * step)})
+    assert light_volume_origin(nudged) == light_volume_origin(moved)
 
 
 def test_the_frame_with_the_volume_matches_the_frame_without_it():
