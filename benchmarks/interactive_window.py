@@ -8,10 +8,14 @@ with the frame budget off (every frame at full quality, what the window did
 before :mod:`playground.window.budget`), then ``--seconds`` with it on, its first
 ``--warmup`` seconds left out (the first frame of each level compiles its
 programs). Then it stops moving and steps until the panel says "full quality"
-(the values' own render scale, the temporal window full). Both runs share the
-process, so that other work on the machine slows them alike; ``--rounds`` repeats
-the pair. Prints one JSON object: frames per second moving with the budget off
-and on, the levels it used, and the seconds from the last move to full quality.
+(the values' own render scale, the temporal window full), and then ``--still-frames``
+more steps of the converged view (shown, not rendered again), and ``--seconds`` with
+the wind playing and the camera still (the budget counts that as motion). Both runs
+share the process, so that other work on the machine slows them alike; ``--rounds``
+repeats the set. Prints one JSON object: frames per second moving with the budget off
+and on, the levels it used, the seconds from the last move to full quality, frames per
+second still and playing, and for each the slowest tenth and the share of frames over
+33 ms.
 """
 
 from __future__ import annotations
@@ -57,6 +61,37 @@ def settle(app, limit_s: float = 30.0) -> float:
     return float("inf")
 
 
+def stepped(app, frames: int) -> list[float]:
+    """The wall times [s] of ``frames`` steps of the window as it is."""
+    times = []
+    for _ in range(frames):
+        start = time.perf_counter()
+        app.step()
+        app.ctx.finish()
+        times.append(time.perf_counter() - start)
+    return times
+
+
+def playing(app, seconds: float, warmup: float) -> list[float]:
+    """Frame times while the wind plays for ``seconds``, the first ``warmup`` left out."""
+    app.playing = True
+    times = []
+    begin = time.perf_counter()
+    while time.perf_counter() - begin < seconds:
+        dt = stepped(app, 1)[0]
+        if time.perf_counter() - begin > warmup:
+            times.append(dt)
+    app.playing = False
+    return times
+
+
+def rates(times: list[float]) -> dict:
+    """Frames a second at the median and at the slowest tenth, and the share of frames over 33 ms."""
+    return {"fps": round(1.0 / statistics.median(times), 2),
+            "slowest_tenth_fps": round(1.0 / sorted(times)[int(0.9 * (len(times) - 1))], 2),
+            "over_33ms": round(sum(t > 0.033 for t in times) / len(times), 3)}
+
+
 def main() -> None:
     from playground.window.app import App
 
@@ -76,6 +111,9 @@ def main() -> None:
                 "on_frames": len(on),
                 "levels": dict(used),
                 "seconds_to_full_quality": round(settle(app), 2),
+                "on_over_33ms": rates(on)["over_33ms"],
+                "still": rates(stepped(app, ARGS.still_frames)),
+                "playing": rates(playing(app, ARGS.seconds, ARGS.warmup)),
             })
     print(json.dumps({"size": "x".join(map(str, ARGS.size)), "degrees_per_frame": ARGS.degrees,
                       "target_frame_ms": app.values["target_frame_ms"], "rounds": rounds}, indent=2))
@@ -89,5 +127,6 @@ if __name__ == "__main__":
     parser.add_argument("--seconds", type=float, default=12.0)
     parser.add_argument("--warmup", type=float, default=4.0)
     parser.add_argument("--rounds", type=int, default=2)
+    parser.add_argument("--still-frames", type=int, default=60)
     ARGS = parser.parse_args()
     main()

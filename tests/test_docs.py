@@ -43,7 +43,7 @@ def test_the_readmes_tables_are_the_results_json_and_params_md_the_schemas():
     update = _update_docs()
     readme = (ROOT / "README.md").read_text()
     blocks = dict(m.group("name", "body") for m in update.BLOCK.finditer(readme))
-    assert set(blocks) == {"ladder", "window", "truth", "notebook"}
+    assert set(blocks) == {"ladder", "window", "truth", "notebook", "motion"}
     assert update.readme_text(readme) == readme, "README's results tables are stale: run scripts/update-docs"
     assert (ROOT / "docs" / "params.md").read_text() == update.params_text(), \
         "docs/params.md is stale: run scripts/update-docs"
