@@ -164,8 +164,9 @@ def stretch(image: np.ndarray, size: tuple[int, int]) -> np.ndarray:
 @dataclass
 class DisplayClock:
     """The budget's clock: the time a window showing frames at ``fps`` would read. A frame lasts as long as
-    it took to render, and no less than a display interval, so that the budget's hold (``hold_s``) and its
-    frame times are what the window at that rate would see, whatever the speed of the frames here."""
+    it took to render, and no less than a display interval, so that the budget's hold (``hold_s``) passes as
+    in the window at that rate, whatever the speed of the frames here; the budget times each frame by its
+    render alone (``FrameBudget.plan(last_ms=...)``), which the display's wait would hide."""
 
     fps: float
     now: float = 0.0
@@ -265,8 +266,9 @@ def run_motion(ctx, path: Path_, values: Mapping[str, Any], size: tuple[int, int
     plan = FrameBudget(clock=clock.read, enabled=budget)
     before = None
     try:
+        ms = None
         for i, v, moving in frames:
-            level = plan.plan(v)
+            level = plan.plan(v, last_ms=ms)
             ctx.finish()
             start = time.perf_counter()
             live.render(level.apply(v), level.size(size), time=when, frame=i)

@@ -118,12 +118,14 @@ class FrameBudget:
         self._started: float | None = None  # when the frame being timed began
         self._target = 0.0
 
-    def plan(self, values: Mapping[str, Any], changing: bool = False) -> Level:
+    def plan(self, values: Mapping[str, Any], changing: bool = False, last_ms: float | None = None) -> Level:
         """The level of the frame about to be rendered from ``values``; ``changing``: the picture changes
-        though the values do not (the clock plays: the wind moves the clouds)."""
+        though the values do not (the clock plays: the wind moves the clouds); ``last_ms``: the last frame's
+        time where the caller measured it apart from the clock (a simulated display, whose clock also waits
+        for its refresh), else the clock's time since the last plan."""
         now = self._now = self.clock()
         if self._started is not None:
-            self._record(self.level, (now - self._started) * 1e3)
+            self._record(self.level, (now - self._started) * 1e3 if last_ms is None else last_ms)
         self._started = now
         if changing or (self._previous is not None and values != self._previous):
             self._last_change = now

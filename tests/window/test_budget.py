@@ -146,3 +146,20 @@ def test_levels_never_finer_than_the_values_and_shrink_the_shadow_map_like_the_t
     assert [lv.apply(values)["light_volume_size"] for lv in ladder] == [256, 128, 64, 64, 64]
     assert ladder[-1].apply({**values, "light_volume_size": 64})["light_volume_size"] == 32
     assert ladder[-1].size((1280, 720)) == (320, 180) and ladder[-1].size((257, 161)) == (65, 41)
+
+
+def test_a_frame_time_given_apart_from_the_clock_is_the_one_the_budget_judges():
+    """playground motion's display waits for its refresh (its clock moves 50 ms a frame here) but hands the
+    budget each frame's render time: frames of 1 ms climb back to full quality while moving, where the
+    clock's 50 ms a frame keeps the coarsest level."""
+    values = {**schema.defaults(), "target_frame_ms": 33.0}
+    for given, finest in ((1.0, levels(values)[0]), (None, levels(values)[-1])):
+        now = [0.0]
+        budget = FrameBudget(clock=lambda: now[0])
+        chosen = []
+        for i in range(30):
+            x, y, z = values["camera_position"]
+            values["camera_position"] = (x + 10.0, y, z)
+            chosen.append(budget.plan(values, last_ms=None if i == 0 else given))
+            now[0] += 0.05
+        assert chosen[-1] == finest and budget.mode == "moving", (given, chosen[-1])
