@@ -20,7 +20,8 @@ frame rendered still, a whole temporal window in a renderer of its own), as 8-bi
 - the frame times (wall clock between ``glFinish`` calls) and the budget's levels.
 
 The converged images are cached (:mod:`playground.cache`) under the values, the size, the time, the
-shaders' content, the GL renderer and the package version, so a second run of a path renders only
+shaders' content, the host's Python (:func:`~playground.render.sources.host_hash`), the GL renderer and the
+package version, so a second run of a path renders only
 the moving frames; an edit of any shader the frames read misses.
 """
 
@@ -43,6 +44,7 @@ from ..schema import tidy
 from ..files import atomic_write
 from ..window.budget import FrameBudget
 from ..window.camera import orbit_vector
+from ..render.sources import host_hash
 from .ladder import psnr, rmse
 
 #: Seconds the last pose is held after the path: the "settled" frame is the last of them.
@@ -226,9 +228,10 @@ class MotionResult:
 
 def converged_image(renderer, values: Mapping[str, Any], size: tuple[int, int], when: float) -> np.ndarray:
     """The converged image of one pose, rendered still in ``renderer`` (its window reset first), cached under
-    the values, the size, the time, the shaders' content, the GL renderer and the version."""
+    the values, the size, the time, the shaders' content, the host's Python, the GL renderer and the version."""
     key = {"values": json.loads(json.dumps(dict(sorted(values.items())), default=str)), "size": list(size), "time": when,
-           "shaders": renderer.sources_hash(values), "gl": str(renderer.ctx.info.get("GL_RENDERER", ""))}
+           "shaders": renderer.sources_hash(values), "host": host_hash(),
+           "gl": str(renderer.ctx.info.get("GL_RENDERER", ""))}
 
     def render() -> np.ndarray:
         renderer.reset_history()

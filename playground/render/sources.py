@@ -6,6 +6,7 @@ The noise bakes (``noise/bake_*.frag``) belong to no pass of the frame: they com
 
 from __future__ import annotations
 
+import functools
 import hashlib
 from pathlib import Path
 from typing import Any, Iterable, Mapping
@@ -81,3 +82,24 @@ def sources_hash(passes: Iterable[Pass], frames: Iterable[Mapping[str, Any]], gl
     for stage in dict.fromkeys(stages):
         digest.update(expand(stage, roots=search, virtual=virtual).text.encode())
     return digest.hexdigest()[:16]
+
+
+#: The packages whose Python makes a frame's inputs (uniforms, tables, textures) besides the shaders.
+HOST_PACKAGES = ("gpu", "render", "schema", "world")
+
+
+def package_hash(package: Path) -> str:
+    """A hash of the Python source of HOST_PACKAGES under ``package``: their files' paths and bytes."""
+    digest = hashlib.sha256()
+    for name in HOST_PACKAGES:
+        for path in sorted((package / name).rglob("*.py")):
+            digest.update(path.relative_to(package).as_posix().encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+@functools.lru_cache(maxsize=1)
+def host_hash() -> str:
+    """The installed package's :func:`package_hash`: with the shaders' content and the values, what a cache of
+    rendered frames is keyed by in a checkout, where an edit of the host (a uniform computed anew) leaves the
+    package version as it was. Read once a process."""
+    return package_hash(Path(__file__).resolve().parent.parent)

@@ -119,3 +119,20 @@ def test_an_unknown_path_is_refused_in_one_line(capsys):
     assert cli.main(["motion", "--path", "orbit,spiral"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "spiral" in err and "fast-pan" in err
+
+
+def test_the_converged_images_are_keyed_by_the_hosts_python_too(tmp_path):
+    """An edit of the host's Python (a uniform computed anew) changes the key; a file elsewhere does not."""
+    from playground.render.sources import HOST_PACKAGES, package_hash
+
+    package = tmp_path / "playground"
+    for name in HOST_PACKAGES:
+        shutil.copytree(Path(motion.__file__).parent.parent / name, package / name)
+    (package / "cli.py").write_text("# not the host\n")
+    before = package_hash(package)
+    (package / "cli.py").write_text("# still not the host\n")
+    assert package_hash(package) == before
+    light = package / "render" / "light_volume.py"
+    light.write_text(light.read_text().replace("ORIGIN_STEP_TEXELS = 8", "ORIGIN_STEP_TEXELS = 4"))
+    assert package_hash(package) != before
+
