@@ -60,7 +60,7 @@ LUMA = np.array([0.2126, 0.7152, 0.0722])
 
 
 @dataclass(frozen=True)
-class Path_:
+class MotionPath:
     """A scripted move: ``at(values, s)`` gives the changed values at fraction s (0..1) of the path."""
 
     name: str
@@ -102,22 +102,22 @@ def _fast_pan(values: Mapping[str, Any], s: float) -> dict[str, Any]:
     return _camera(pos, pos + orbit_vector(target - pos, 90.0 * s, 0.0))
 
 
-PATHS: dict[str, Path_] = {p.name: p for p in (
-    Path_("orbit", "the camera circles its target by 20 degrees", 2.0, _orbit),
-    Path_("fly-through", "the camera climbs through the layer, from its own height (or 300 m under the base) to 300 m over its top", 4.0,
+PATHS: dict[str, MotionPath] = {p.name: p for p in (
+    MotionPath("orbit", "the camera circles its target by 20 degrees", 2.0, _orbit),
+    MotionPath("fly-through", "the camera climbs through the layer, from its own height (or 300 m under the base) to 300 m over its top", 4.0,
           _fly_through),
-    Path_("sun-sweep", "the sun sinks to 5 degrees and swings 30 degrees round", 2.0, _sun_sweep),
-    Path_("fast-pan", "the camera turns 90 degrees in a second", 1.0, _fast_pan),
+    MotionPath("sun-sweep", "the sun sinks to 5 degrees and swings 30 degrees round", 2.0, _sun_sweep),
+    MotionPath("fast-pan", "the camera turns 90 degrees in a second", 1.0, _fast_pan),
 )}
 
 
-def path_named(name: str) -> Path_:
+def path_named(name: str) -> MotionPath:
     if name not in PATHS:
         raise PlaygroundError(f"--path {schema.clip(name)}: expected one of {', '.join(PATHS)}")
     return PATHS[name]
 
 
-def poses(path: Path_, values: Mapping[str, Any], fps: float) -> Iterator[tuple[int, dict[str, Any], bool]]:
+def poses(path: MotionPath, values: Mapping[str, Any], fps: float) -> Iterator[tuple[int, dict[str, Any], bool]]:
     """(frame, values, moving) of every frame: the path's frames, then SETTLE_S seconds holding its end.
     Every pose's values are checked against the schema (a path that leaves a range stops with one line)."""
     moving = max(2, round(path.seconds * fps) + 1)
@@ -241,7 +241,7 @@ def converged_image(renderer, values: Mapping[str, Any], size: tuple[int, int], 
     return cached_array("motion-converged", key, render, Expect((size[1], size[0], 3), "uint8"))
 
 
-def run_motion(ctx, path: Path_, values: Mapping[str, Any], size: tuple[int, int], *, fps: float = 30.0,
+def run_motion(ctx, path: MotionPath, values: Mapping[str, Any], size: tuple[int, int], *, fps: float = 30.0,
                every: int = 1, budget: bool = True, when: float = 0.0,
                progress: Callable[[], None] | None = None, renderer_factory=None) -> MotionResult:
     """Render ``path`` frame by frame as the window does and compare every ``every``-th moving frame, and the
