@@ -76,22 +76,22 @@ def cached_poses() -> set[Path]:
 
 
 def test_a_history_never_clamped_leaves_more_of_the_old_picture(ctx, tmp_path):
-    """The orbit's parallax uncovers what the history cannot hold. Clipped to the current neighbourhood's
-    variance the frames keep about 27 % of the picture of two frames before, clamped to its min-max box
-    about 33 %, never clamped about 38 %. The copy's poses get converged images of their own (its shaders
-    differ): an edit of a shader misses the cache."""
+    """The orbit's parallax uncovers what the history cannot hold. At 10 frames a second, every second one
+    compared: clipped to the current neighbourhood's variance the frames keep 15.3 % of the picture of two
+    frames before, clamped to its min-max box 19.4 %, never clamped 37.6 %. The copy's poses get converged
+    images of their own (its shaders differ): an edit of a shader misses the cache."""
     values = schema.override(schema.defaults(), FAST, "test")
     size, path = (64, 36), motion.PATHS["orbit"]
     before = cached_poses()
-    variance = motion.run_motion(ctx, path, values, size, every=2, budget=False).summary()
+    run = lambda v, **kw: motion.run_motion(ctx, path, v, size, fps=10.0, every=2, budget=False, **kw).summary()  # noqa: E731
+    variance = run(values)
     made = cached_poses() - before
-    box = motion.run_motion(ctx, path, {**values, "history_clip": "min-max"}, size, every=2, budget=False).summary()
+    box = run({**values, "history_clip": "min-max"})
     root = unclamped_library(tmp_path)
-    unclamped = motion.run_motion(ctx, path, values, size, every=2, budget=False,
-                                  renderer_factory=lambda c: Renderer(c, glsl_root=root)).summary()
+    unclamped = run(values, renderer_factory=lambda c: Renderer(c, glsl_root=root))
     # one converged image a compared pose (the settled one is the path's end), for each library and clip
     assert len(made) == variance["compared"] and len(cached_poses() - before) == 3 * len(made)
-    assert variance["ghost"] < 30.0 < box["ghost"] < 35.5 < unclamped["ghost"], (variance, box, unclamped)
+    assert variance["ghost"] < 17.3 < box["ghost"] < 28.0 < unclamped["ghost"], (variance, box, unclamped)
     assert variance["psnr_mean_db"] > box["psnr_mean_db"] > unclamped["psnr_mean_db"]
     # held still, the window converges to the pose's own image
     assert min(r["settled_psnr_db"] for r in (variance, box, unclamped)) > 60.0
