@@ -198,11 +198,12 @@ class MotionResult:
     budget: bool
     frames: list[FrameResult] = field(default_factory=list)
 
-    def compared(self, moving: bool = True) -> list[FrameResult]:
-        return [f for f in self.frames if f.moving == moving and not math.isnan(f.psnr_db)]
+    def measured(self) -> list[FrameResult]:
+        """The moving frames compared with their pose's converged image."""
+        return [f for f in self.frames if f.moving and not math.isnan(f.psnr_db)]
 
     def summary(self) -> dict[str, Any]:
-        moving = self.compared()
+        moving = self.measured()
         db = np.array([f.psnr_db for f in moving])
         ghosts = np.array([f.ghost for f in moving if not math.isnan(f.ghost)])
         ms = np.array([f.ms for f in self.frames[1:]])  # the first frame compiles the programs

@@ -282,7 +282,7 @@ class App:
         (:meth:`_converged`), and the window's next frame stays the one after the last rendered."""
         if self._converged(size, values):
             return
-        self.frame += 1
+        frame, self.frame = self.frame, self.frame + 1
         target = self._scene_target(size)
         attempts = [values]
         if self._good_defines is not None:
@@ -290,7 +290,7 @@ class App:
         error = None
         for values in attempts:
             try:
-                self.renderer.render(values, size, time=self.time, frame=self.frame - 1, output=target)
+                self.renderer.render(values, size, time=self.time, frame=frame, output=target)
             except (PlaygroundError, moderngl.Error) as exc:
                 error = error or exc
                 continue
