@@ -56,16 +56,38 @@ vec3 groundSkyRadiance() {
 #endif
 }
 
-vec3 groundRadiance(vec3 p, vec3 sunDir) {
-    vec3 n = normalize(p - vec3(0.0, -u_planetRadius, 0.0));
-    float cosSun = max(dot(n, sunDir), 0.0);
-    float tau = cloudShadowOpticalDepth(p);
-    float diffuse = cloudDiffuseTransmittance(tau * cosSun);
+// The light that reaches the ground at p, before any albedo: the sun's beam through the air and the
+// clouds (with what they scatter forward, on level ground), the sky's through the clouds, and the beam
+// alone (exp(-tau), what a mirror reflects).
+struct GroundLight {
+    vec3 sun;     // E cos(theta_s) T_atm max(exp(-tau), t_d)
+    vec3 sky;     // pi E_sky t_d
+    vec3 direct;  // E T_atm exp(-tau), on a surface facing the sun
+    float diffuse;  // t_d
+};
+
+// E T_atm: the sun's illuminance at p through the air alone.
+vec3 sunThroughAir(vec3 p, vec3 sunDir) {
 #if ATMOSPHERE
     vec3 air = transmittanceToSun(p, sunDir);
 #else
     vec3 air = vec3(step(0.0, sunDir.y));
 #endif
-    vec3 sun = sunRadiance() * air * cosSun * max(exp(-tau), diffuse);
-    return groundAlbedo() / PI * (sun + PI * groundSkyRadiance() * diffuse);
+    return sunRadiance() * air;
+}
+
+GroundLight groundLight(vec3 p, vec3 sunDir) {
+    vec3 n = normalize(p - vec3(0.0, -u_planetRadius, 0.0));
+    float cosSun = max(dot(n, sunDir), 0.0);
+    float tau = cloudShadowOpticalDepth(p);
+    float diffuse = cloudDiffuseTransmittance(tau * cosSun);
+    vec3 beam = sunThroughAir(p, sunDir);
+    return GroundLight(beam * cosSun * max(exp(-tau), diffuse), PI * groundSkyRadiance() * diffuse,
+                       beam * exp(-tau), diffuse);
+}
+
+// The Lambertian ground of albedo groundAlbedo() (ground = uniform).
+vec3 groundRadiance(vec3 p, vec3 sunDir) {
+    GroundLight light = groundLight(p, sunDir);
+    return groundAlbedo() / PI * (light.sun + light.sky);
 }

@@ -11,11 +11,17 @@ float pow12(float x) {
     return x4 * x4 * x4;
 }
 
-vec3 skyRadiance(vec3 dir) {
+// The gradient alone, without the sun.
+vec3 skyGradient(vec3 dir) {
     float up = dir.y;
     vec3 sky = mix(u_skyHorizonColor, u_skyZenithColor, pow(clamp(up, 0.0, 1.0), 0.45));
     vec3 ground = u_skyHorizonColor * 0.12;
-    vec3 color = up >= 0.0 ? sky : mix(u_skyHorizonColor, ground, clamp(-up * 8.0, 0.0, 1.0));
+    return up >= 0.0 ? sky : mix(u_skyHorizonColor, ground, clamp(-up * 8.0, 0.0, 1.0));
+}
+
+vec3 skyRadiance(vec3 dir) {
+    float up = dir.y;
+    vec3 color = skyGradient(dir);
     float cosSun = dot(dir, sunDirection());
     float disc = smoothstep(cos(radians(0.30)), cos(radians(0.25)), cosSun);
     float glow = pow(max(cosSun, 0.0), 600.0) * 0.6 + pow12(max(cosSun, 0.0)) * 0.08;

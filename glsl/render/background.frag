@@ -24,7 +24,7 @@
 
 #include "params.glsl"
 #include "camera.glsl"
-#include "../lighting/ground.glsl"
+#include "../lighting/surface.glsl"
 #include "../atmosphere/background.glsl"
 #include "../atmosphere/aerial_perspective.glsl"
 #include "../atmosphere/sun_visibility.glsl"
@@ -67,9 +67,18 @@ vec4 airToGround(vec2 uv, vec3 ro, vec3 rd, float t) {
     return near;
 }
 
+// The pixel's footprint on the ground at distance t along rd (ray differentials: the ray's change from
+// pixel to pixel, met by the ground's tangent plane), for the land's filtering (lighting/land.glsl).
+Footprint groundFootprint(vec3 rd, vec3 drdx, vec3 drdy, vec3 p, float t) {
+    vec3 n = upAt(p);
+    float c = min(dot(rd, n), -1e-3);
+    return Footprint(t * (drdx - rd * dot(drdx, n) / c), t * (drdy - rd * dot(drdy, n) / c));
+}
+
 void main() {
     vec2 uv = gl_FragCoord.xy / u_resolution;
     vec3 ro = u_cameraPosition, rd = cameraRay(uv), sunDir = sunDirection();
+    vec3 drdx = dFdx(rd), drdy = dFdy(rd);  // here, where every pixel of the group runs (uniform control flow)
     float tGround = groundDistance(ro, rd);
     vec3 pGround = ro + rd * max(tGround, 0.0);
     // Branches, not selects: a software rasteriser skips a branch that no pixel of its group takes,
@@ -80,13 +89,14 @@ void main() {
 #elif VIEW == VIEW_AERIAL
     if (tGround > 0.0) behind = airToGround(uv, ro, rd, tGround).rgb;
 #elif VIEW == VIEW_GROUND
-    if (tGround > 0.0) behind = groundRadiance(pGround, sunDir);
+    if (tGround > 0.0) behind = surfaceRadiance(pGround, rd, sunDir, groundFootprint(rd, drdx, drdy, pGround, tGround));
 #elif VIEW == VIEW_SHADOW
     if (tGround > 0.0) behind = vec3(cloudShadow(pGround));
 #else
     if (tGround > 0.0) {
         vec4 air = airToGround(uv, ro, rd, tGround);
-        behind = groundRadiance(pGround, sunDir) * air.a + air.rgb;
+        vec3 ground = surfaceRadiance(pGround, rd, sunDir, groundFootprint(rd, drdx, drdy, pGround, tGround));
+        behind = ground * air.a + air.rgb;
     } else {
         behind = backgroundRadiance(rd);
     }

@@ -44,7 +44,13 @@ _GL_TYPES = {
     0x1404: ("i", 1), 0x8B53: ("i", 2), 0x8B54: ("i", 3), 0x8B55: ("i", 4),    # int, ivec2..4
     0x1405: ("i", 1), 0x8DC6: ("i", 2), 0x8DC7: ("i", 3), 0x8DC8: ("i", 4),    # uint, uvec2..4
     0x8B56: ("b", 1), 0x8B57: ("b", 2), 0x8B58: ("b", 3), 0x8B59: ("b", 4),    # bool, bvec2..4
+    0x8B5A: ("f", 4), 0x8B5B: ("f", 9), 0x8B5C: ("f", 16),                       # mat2, mat3, mat4
+    0x8B65: ("f", 6), 0x8B66: ("f", 8), 0x8B67: ("f", 6), 0x8B68: ("f", 12),    # mat2x3, mat2x4, mat3x2, mat3x4
+    0x8B69: ("f", 8), 0x8B6A: ("f", 12),                                         # mat4x2, mat4x3
 }
+#: The matrix types' names (a value of theirs is a flat tuple of floats, column by column).
+_MATRIX_NAMES = {0x8B5A: "mat2", 0x8B5B: "mat3", 0x8B5C: "mat4", 0x8B65: "mat2x3", 0x8B66: "mat2x4",
+                 0x8B67: "mat3x2", 0x8B68: "mat3x4", 0x8B69: "mat4x2", 0x8B6A: "mat4x3"}
 #: Sampler types (sampler1D..samplerCubeShadow, isampler*, usampler*, sampler2DArray...).
 #: The cloud model's textures, as every pass that evaluates the density binds them (sampler -> texture).
 CLOUD_MODEL_INPUTS = {"u_baseNoise": "noise.base", "u_detailNoise": "noise.detail", "u_curlNoise": "noise.curl",
@@ -97,7 +103,7 @@ def check_uniform_element(name: str, gl_type: int, value: Any, where: str) -> No
         # GL converts freely between int and bool uniforms, and an int value into a float uniform.
         ok = size == want_size and (want_kind == kind or want_kind == "b" or (want_kind == "f" and kind in "ib")
                                     or (want_kind == "i" and kind == "b"))
-        declared = _glsl_type_name(want_kind, want_size)
+        declared = _MATRIX_NAMES.get(gl_type) or _glsl_type_name(want_kind, want_size)
     else:
         ok, declared = False, f"of GL type 0x{gl_type:04X}"
     if not ok:

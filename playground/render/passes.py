@@ -136,7 +136,7 @@ def default_passes() -> list[Pass]:
         # a still view evaluates it once. Float32: the sun's disc overflows a half float.
         Pass("background", "render/background.frag",
              inputs={**shadow, **transmittance, "u_skyViewLut": "sky_view_lut", "u_skyAmbientLut": "sky_ambient_lut",
-                     "u_aerialPerspectiveLut": "aerial_perspective_lut"},
+                     "u_aerialPerspectiveLut": "aerial_perspective_lut", "u_landMap": "ground.land"},
              size=Size.OUTPUT, cached=True, enabled=shows_background, filter=moderngl.NEAREST),
         # The first pass of the separable upsample of a reduced clouds pass (render/upsample.glsl).
         Pass("upsample_rows", "render/upsample_rows.frag", inputs={"u_clouds": "resolve"}, size=Size.ROWS,

@@ -14,6 +14,7 @@ import numpy as np
 from . import bluenoise
 from .. import schema
 from .noise import NoiseTextures
+from ..world.land import land_map
 
 #: Side of the tiling blue-noise textures b1, b2, b3 the jitter reads (one texel per render pixel)
 BLUE_NOISE_SIZE = 64
@@ -36,9 +37,14 @@ class SceneTextures:
     paint: np.ndarray | None = None
     _paint_texture: moderngl.Texture | None = None
     _paint_version: int = 0
+    _land_texture: moderngl.Texture | None = None
+    _land_key: tuple | None = None
+    _land_version: int = 0
 
     def prepare(self, values: Mapping[str, Any]) -> None:
-        """Bake the noise for ``values`` where its parameters changed, and the blue noise once."""
+        """Bake the noise for ``values`` where its parameters changed, the land map where the ground or its
+        seed did, and the blue noise once."""
+        self._prepare_land(values)
         key = schema.bake_key(values)
         if key != self._noise_key:
             if self.noise is not None:
@@ -51,6 +57,22 @@ class SceneTextures:
             self._blue_noise = _tiling(self.ctx.texture((BLUE_NOISE_SIZE, BLUE_NOISE_SIZE), 3,
                                                         np.ascontiguousarray(np.moveaxis(b, 0, -1)).tobytes(),
                                                         dtype="f4"))
+
+    def _prepare_land(self, values: Mapping[str, Any]) -> None:
+        """The land map of ``ground = land`` (:func:`playground.world.land.land_map`), mipmapped and
+        tiling; for a uniform ground or the sea, which read none, one texel."""
+        key = (values["ground"], values["noise_seed"])
+        if key == self._land_key:
+            return
+        if self._land_texture is not None:
+            self._land_texture.release()
+        shares = land_map("land", values["noise_seed"]) if values["ground"] == "land" else np.zeros((1, 1, 4), np.uint8)
+        tex = self._land_texture = self.ctx.texture(shares.shape[1::-1], 4, shares.tobytes())
+        tex.build_mipmaps()
+        tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+        tex.repeat_x = tex.repeat_y = True
+        self._land_key = key
+        self._land_version += 1
 
     def set_paint(self, layer: np.ndarray | None) -> None:
         """The painted layer (None: none). The array is copied: a later change of it needs another call."""
@@ -75,13 +97,15 @@ class SceneTextures:
                     "noise.weather": n.weather, "noise.curl": n.curl, "blue_noise": self._blue_noise}
         versions = {name: self._noise_version for name in textures}
         textures["weather.paint"], versions["weather.paint"] = self._paint_layer(), self._paint_version
+        textures["ground.land"], versions["ground.land"] = self._land_texture, self._land_version
         return textures, versions
 
     def release(self) -> None:
-        for tex in (self._blue_noise, self._paint_texture):
+        for tex in (self._blue_noise, self._paint_texture, self._land_texture):
             if tex is not None:
                 tex.release()
-        self._blue_noise = self._paint_texture = None
+        self._blue_noise = self._paint_texture = self._land_texture = None
+        self._land_key = None
         if self.noise is not None:
             self.noise.release()
         self.noise = self._noise_key = None

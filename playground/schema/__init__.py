@@ -27,13 +27,14 @@ parameter table. This package's face re-exports them.
 from .catalog import BY_NAME, GROUPS, PARAMS
 from .docs import table
 from .glsl import BUILTINS, choice_constant, glsl_declarations, params_glsl
+from .light import GROUNDS, LAND_TYPES
 from .march import CLOUD_CELL, LIGHT_VOLUME_SLICES, MAX_TAA_FRAMES, SPACE_SKIPPING_CELL, TRACED_MODES
 from .param import QUOTE_LIMIT, Param, clip, tidy
 from .values import (DERIVED_UNIFORMS, bake_key, check, defaults, defines, light_volume_warp, lookup, override,
                      parse_assignments, uniforms)
 from .view import RENDER_SCALES, UPSCALE_BLOCK, UPSCALE_COLUMN_GROUPS, VIEWS
 
-__all__ = ["BUILTINS", "BY_NAME", "CLOUD_CELL", "DERIVED_UNIFORMS", "GROUPS", "LIGHT_VOLUME_SLICES", "MAX_TAA_FRAMES",
+__all__ = ["BUILTINS", "BY_NAME", "CLOUD_CELL", "DERIVED_UNIFORMS", "GROUNDS", "GROUPS", "LAND_TYPES", "LIGHT_VOLUME_SLICES", "MAX_TAA_FRAMES",
            "PARAMS", "QUOTE_LIMIT", "RENDER_SCALES", "SPACE_SKIPPING_CELL", "TRACED_MODES", "UPSCALE_BLOCK",
            "UPSCALE_COLUMN_GROUPS", "VIEWS", "Param", "bake_key", "check", "choice_constant", "clip",
            "defaults", "defines", "glsl_declarations", "light_volume_warp", "lookup", "override", "params_glsl",

@@ -7,6 +7,18 @@ from .param import Param, param
 #: The phase functions (phase_function), in the order the GLSL numbers them.
 _PHASES = ("hg", "two-lobe-hg", "draine", "jendersie-deon")
 
+#: What the ground can be (the ``ground`` parameter).
+GROUNDS = ("uniform", "land", "sea")
+#: The land types, in the order of the land map's channels (r, g, b, a), with their albedos' defaults and docs.
+LAND_ALBEDOS = (
+    ("water", (0.002, 0.010, 0.030), "Albedo of the light that water scatters back from below its surface (its "
+     "reflection is Fresnel's, on top).", ("land", "sea")),
+    ("forest", (0.045, 0.075, 0.035), "Albedo of forest.", ("land",)),
+    ("fields", (0.13, 0.15, 0.07), "Albedo of fields and grass (parcels vary about it).", ("land",)),
+    ("bare", (0.15, 0.12, 0.09), "Albedo of bare soil and rock.", ("land",)),
+)
+LAND_TYPES = tuple(kind for kind, *_ in LAND_ALBEDOS)
+
 PARAMS: tuple[Param, ...] = (
     # -- Medium: the participating medium (Fong et al.) ---------------------------------------
     param("sigma_s", "float", 0.05, "medium", "Scattering coefficient at density 1.", 0.0, 0.5, unit="1/m"),
@@ -108,6 +120,18 @@ PARAMS: tuple[Param, ...] = (
        requires={"far_shadows": (True,)}),
     param("far_shadow_map_size", "int", 64, "environment", "Texels per side of the far cloud shadow map.", 16, 1024,
        requires={"far_shadows": (True,)}),
+    # The ground's kinds of land: the land map's channels in this order (playground/world/land.py), each with its
+    # albedo, the columns of u_landAlbedos (schema/values.py) that lighting/land.glsl multiplies the shares by.
+    param("ground", "choice", "land", "environment",
+       "What the ground is: one Lambertian albedo everywhere (uniform: ground_albedo), the land map's water, forest, "
+       "fields and bare ground (land; with the simulated weather, the ground it runs over), or water everywhere "
+       "(sea). Water mirrors the sky and the clouds by Fresnel's law and shows the sun's glint on waves that the "
+       "wind roughens.", kind="define", choices=GROUNDS),
+    param("land_scale", "float", 60000.0, "environment",
+       "Size of one tile of the land map (with the simulated weather, the weather's tile, coverage_scale).",
+       5000.0, 400000.0, unit="m", log=True, requires={"ground": ("land",), "weather": ("noise",)}),
+    *(param(f"{kind}_albedo", "color", albedo, "environment", doc, 0.0, 1.0, requires={"ground": grounds})
+      for kind, albedo, doc, grounds in LAND_ALBEDOS),
     param("light_shafts", "bool", True, "environment",
        "Light shafts: the air's in-scattering of sunlight is masked by the cloud shadow map, so gaps between clouds "
        "send visible rays.", kind="define", requires={"atmosphere": (True,), "cloud_shadows": (True,)}),

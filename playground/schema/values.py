@@ -9,6 +9,7 @@ from typing import Any, Callable, Iterable, Mapping
 
 from ..errors import PlaygroundError
 from .catalog import BY_NAME, PARAMS
+from .light import LAND_TYPES
 from .march import SPACE_SKIPPING_CELL
 from .param import Param, _fmt, _show, clip
 
@@ -114,6 +115,11 @@ DERIVED_UNIFORMS: tuple[tuple[str, str, Callable[[Mapping[str, Any]], Any], str]
      "1 / the stratus gradient's rise and fall widths"),
     ("vec2", "u_cumulusGradientInverse", lambda v: _trapezoid_inverse(v["cumulus_gradient"]),
      "1 / the cumulus gradient's rise and fall widths"),
+    ("mat4x3", "u_landAlbedos", lambda v: tuple(c for kind in LAND_TYPES for c in v[f"{kind}_albedo"]),
+     "the land types' albedos, a column each in the land map's channel order (schema.light.LAND_TYPES)"),
+    ("float", "u_landScaleInverse",
+     lambda v: _inverse(v["coverage_scale"] if v["weather"] == "simulated" else v["land_scale"]),
+     "1 / the land map's tile: land_scale, or with the simulated weather its tile, coverage_scale [1/m]"),
     ("float", "u_lightVolumeWarp", light_volume_warp,
      "ln(1 + max_distance / light_volume_near), the light volume's warp (lighting/light_volume.glsl)"),
 )

@@ -23,7 +23,7 @@ from typing import Any, Mapping
 import moderngl
 import numpy as np
 
-from . import clock
+from . import clock, land
 from ..cache import Expect, cached_array, read_array
 from ..errors import PlaygroundError
 from ..gpu.passes import Pass
@@ -41,29 +41,13 @@ FOREST = (0.55, 0.7, 1.0)
 FIELDS = (1.0, 0.4, 1.0)
 
 
-def _periodic_noise(rng: np.random.Generator, size: int, cells: int) -> np.ndarray:
-    """Value noise that tiles: a random grid of ``cells`` per side, bilinear with smoothstep weights."""
-    grid = rng.random((cells, cells))
-    x = (np.arange(size) + 0.5) * cells / size
-    i = np.floor(x).astype(int)
-    f = x - i
-    f = f * f * (3.0 - 2.0 * f)
-    i0, i1 = i % cells, (i + 1) % cells
-    rows = grid[i0][:, i0] * (1 - f)[None, :] + grid[i0][:, i1] * f[None, :]
-    rows1 = grid[i1][:, i0] * (1 - f)[None, :] + grid[i1][:, i1] * f[None, :]
-    return rows * (1 - f)[:, None] + rows1 * f[:, None]
-
-
 def surface_map(seed: int, size: int) -> np.ndarray:
-    """The ground under the tile, (size, size, 4) uint8, deterministic from ``seed``: lakes and sea (cold
-    water), forest and fields in patches. Row j is the map's v = (j + 0.5) / size (world z)."""
-    rng = np.random.default_rng(seed + 9173)
-    land = 0.65 * _periodic_noise(rng, size, 4) + 0.35 * _periodic_noise(rng, size, 12)
-    fields = _periodic_noise(rng, size, 24)
-    out = np.empty((size, size, 3))
-    out[:] = FOREST
-    out[fields > 0.5] = FIELDS
-    out[land < 0.4] = WATER
+    """The ground under the tile, (size, size, 4) uint8, deterministic from ``seed``: the land's types
+    (:func:`playground.world.land.land_types`) as the simulation sees them, lakes and sea (cold water),
+    forest, and fields (bare ground heats and exchanges water as fields do). Row j is the map's
+    v = (j + 0.5) / size (world z)."""
+    rows = np.array([WATER, FOREST, FIELDS, FIELDS])  # indexed by land.LAND_TYPES
+    out = rows[land.land_types(seed, size)]
     rgba = np.concatenate([out, np.ones((size, size, 1))], axis=2)
     return np.round(rgba * 255).astype(np.uint8)
 

@@ -557,6 +557,7 @@ def test_the_background_is_rendered_again_when_what_it_reads_changes_and_only_th
     # Each change on top of the last; the sun's intensity is read by no table the background reads.
     changes = [("camera", {"camera_position": (300.0, 1400.0, 0.0)}, 0.0), ("sun", {"sun_elevation": 15.0}, 0.0),
                ("sun intensity", {"sun_intensity": 8.0}, 0.0), ("ground", {"ground_albedo": (0.3, 0.2, 0.1)}, 0.0),
+               ("land", {"forest_albedo": (0.3, 0.2, 0.1)}, 0.0), ("sea", {"ground": "sea"}, 0.0),
                ("air", {"rayleigh_scattering": (6.0, 13.0, 30.0)}, 0.0), ("wind", {}, 60.0)]
     values = base
     for what, change, time in changes:
@@ -582,6 +583,8 @@ BAD = {
     "mie_g": "1.5", "ozone_absorption": "0.6,-1,0.08", "ozone_center": "-5000", "ozone_width": "0",
     "ground_albedo": "0.3,0.3,1.5", "atmosphere_height": "0", "sun_angular_radius": "0", "table_scale": "eighth",
     "multiple_scattering_lut": "maybe", "aerial_perspective_distance": "0",
+    "ground": "snow", "land_scale": "-1", "water_albedo": "0.1,0.1,2", "forest_albedo": "-0.1,0.1,0.1",
+    "fields_albedo": "0.1,1.5,0.1", "bare_albedo": "0.2,0.2",
 }
 
 
