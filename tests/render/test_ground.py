@@ -88,7 +88,7 @@ def mirror_pixel(values, size) -> np.ndarray:
     """(column, row) of the pixel whose ray, mirrored by the sea's mean surface where it meets it, points
     nearest the sun (numpy: the sphere's normal at each hit)."""
     rays = camera_rays(values, size)[::-1]
-    eye, R = np.asarray(values["camera_position"], float), values["planet_radius"]
+    R = values["planet_radius"]
     xz = ground_hits(values, size)
     n = np.stack([xz[..., 0], np.zeros(xz.shape[:2]), xz[..., 1]], -1)
     n[..., 1] = np.sqrt(R * R - xz[..., 0] ** 2 - xz[..., 1] ** 2)  # the hit's offset from the planet's centre
