@@ -53,7 +53,7 @@ def test_render_writes_a_png_of_the_requested_size(capsys, tmp_path):
     (["--set", "coverage"], "playground: --set: 'coverage' is not name=value"),
     (["--set", "cloud_bottom=5000"], "playground: --set: cloud_top=4000 must be above cloud_bottom=5000"),
     (["--view", "densty"], "playground: --view: view=densty: not one of final, coverage, type, profile, density, transmittance, single, multiple, ambient, cloud-light, atmosphere, aerial, shadow, ground (did you mean 'density'?)"),
-    (["--preset", "cumulous"], "playground: --preset cumulous: unknown preset (did you mean 'cumulus'?); choose one of above-the-clouds, cumulus-fitted, cumulus, inside-the-cloud, low-sun-halo, overcast, simulated-day, storm, stratocumulus, stratus, sunset or give a .toml file"),
+    (["--preset", "cumulous"], "playground: --preset cumulous: unknown preset (did you mean 'cumulus'?); choose one of above-the-clouds, cumulus-fitted, cumulus, inside-the-cloud, low-sun-halo, over-the-sea, overcast, simulated-day, storm, stratocumulus, stratus, sunset or give a .toml file"),
     (["--size", "big"], "playground: --size big: expected WIDTHxHEIGHT, e.g. 640x360"),
     (["--size", "0x10"], "playground: --size 0x10: width and height must be 1 to 16384"),
     (["--time", "noon"], "playground: --time noon: expected a number of seconds"),
