@@ -63,7 +63,6 @@ struct GroundLight {
     vec3 sun;     // E cos(theta_s) T_atm max(exp(-tau), t_d)
     vec3 sky;     // pi E_sky t_d
     vec3 direct;  // E T_atm exp(-tau), on a surface facing the sun
-    float diffuse;  // t_d
 };
 
 // E T_atm: the sun's illuminance at p through the air alone.
@@ -83,7 +82,7 @@ GroundLight groundLight(vec3 p, vec3 sunDir) {
     float diffuse = cloudDiffuseTransmittance(tau * cosSun);
     vec3 beam = sunThroughAir(p, sunDir);
     return GroundLight(beam * cosSun * max(exp(-tau), diffuse), PI * groundSkyRadiance() * diffuse,
-                       beam * exp(-tau), diffuse);
+                       beam * exp(-tau));
 }
 
 // The Lambertian ground of albedo groundAlbedo() (ground = uniform).

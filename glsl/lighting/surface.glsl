@@ -98,11 +98,8 @@ vec3 mirroredLight(vec3 p, vec3 r, vec3 sunDir) {
 // (none looking straight down), so that a rough sea mirrors a higher sky, at a less grazing Fresnel
 // angle, than a calm one.
 vec3 mirroringFacet(vec3 n, vec3 v) {
-    float c = dot(n, v);
-    vec3 toward = v - n * c;
-    float s = length(toward);
-    if (s < 1e-4) return n;
-    return normalize(n + toward / s * sqrt(seaSlopeVariance()) * s);
+    vec3 toward = v - n * dot(n, v);  // its length: the sine of the view's angle from the normal
+    return normalize(n + toward * sqrt(seaSlopeVariance()));
 }
 
 vec3 surfaceRadiance(vec3 p, vec3 rd, vec3 sunDir, Footprint fp) {

@@ -61,12 +61,13 @@ class SceneTextures:
     def _prepare_land(self, values: Mapping[str, Any]) -> None:
         """The land map of ``ground = land`` (:func:`playground.world.land.land_map`), mipmapped and
         tiling; for a uniform ground or the sea, which read none, one texel."""
-        key = (values["ground"], values["noise_seed"])
+        land = values["ground"] == "land"
+        key = (land, values["noise_seed"] if land else None)
         if key == self._land_key:
             return
         if self._land_texture is not None:
             self._land_texture.release()
-        shares = land_map("land", values["noise_seed"]) if values["ground"] == "land" else np.zeros((1, 1, 4), np.uint8)
+        shares = land_map(values["noise_seed"]) if land else np.zeros((1, 1, 4), np.uint8)
         tex = self._land_texture = self.ctx.texture(shares.shape[1::-1], 4, shares.tobytes())
         tex.build_mipmaps()
         tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)

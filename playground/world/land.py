@@ -51,10 +51,10 @@ def land_types(seed: int, size: int) -> np.ndarray:
 
 
 @functools.lru_cache(maxsize=4)
-def land_map(ground: str, seed: int, size: int = LAND_MAP_SIZE) -> np.ndarray:
-    """The shares of the land types per texel, (size, size, 4) uint8 in LAND_TYPES order: the generated land
-    (``ground = "land"``) or water everywhere (``"sea"``). Read only: the array is shared."""
-    types = land_types(seed, size) if ground == "land" else np.full((size, size), WATER, np.int8)
+def land_map(seed: int, size: int = LAND_MAP_SIZE) -> np.ndarray:
+    """The shares of the land types per texel, (size, size, 4) uint8 in LAND_TYPES order, 255 for the texel's
+    kind and 0 for the others (``ground = land``; the sea needs no map). Read only: the array is shared."""
+    types = land_types(seed, size)
     out = (np.arange(len(LAND_TYPES))[None, None, :] == types[..., None]).astype(np.uint8) * 255
     out.setflags(write=False)
     return out

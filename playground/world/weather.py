@@ -46,7 +46,8 @@ def surface_map(seed: int, size: int) -> np.ndarray:
     (:func:`playground.world.land.land_types`) as the simulation sees them, lakes and sea (cold water),
     forest, and fields (bare ground heats and exchanges water as fields do). Row j is the map's
     v = (j + 0.5) / size (world z)."""
-    rows = np.array([WATER, FOREST, FIELDS, FIELDS])  # indexed by land.LAND_TYPES
+    rows = np.empty((4, 3))  # indexed by the land's types
+    rows[[land.WATER, land.FOREST, land.FIELDS, land.BARE]] = WATER, FOREST, FIELDS, FIELDS
     out = rows[land.land_types(seed, size)]
     rgba = np.concatenate([out, np.ones((size, size, 1))], axis=2)
     return np.round(rgba * 255).astype(np.uint8)

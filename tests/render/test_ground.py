@@ -32,7 +32,7 @@ def ground_hits(values, size) -> np.ndarray:
 def map_shares(values, xz: np.ndarray) -> np.ndarray:
     """The land map's shares of each kind at ground points (x, z), sampled bilinearly on the tiling map
     (texel centres at (i + 0.5) / n)."""
-    shares = land_map("land", values["noise_seed"]).astype(float) / 255.0
+    shares = land_map(values["noise_seed"]).astype(float) / 255.0
     n = shares.shape[0]
     uv = xz / values["land_scale"] * n - 0.5
     i0 = np.floor(uv).astype(int)
