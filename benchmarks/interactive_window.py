@@ -1,6 +1,7 @@
 """The live window while the camera moves and after it stops, with the frame budget off and on.
 
     xvfb-run -s "-screen 0 1280x1024x24" python3 benchmarks/interactive_window.py [--size 1280x720]
+        [--preset NAME|FILE ...]
 
 Opens the window (no vsync, animation paused) on the default preset and turns the
 camera by ``--degrees`` per frame, as a drag does: first ``--off-frames`` frames
@@ -92,29 +93,42 @@ def rates(times: list[float]) -> dict:
             "over_33ms": round(sum(t > 0.033 for t in times) / len(times), 3)}
 
 
+def measured_round(app) -> dict:
+    """One round of the measures above on an open window."""
+    app.budget.enabled = False
+    off = [move(app) for _ in range(ARGS.off_frames)]
+    app.budget.enabled = True
+    on, used = moving(app, ARGS.seconds, ARGS.warmup)
+    return {
+        "off_fps": round(1.0 / statistics.median(off), 2),
+        "on_fps": round(1.0 / statistics.median(on), 2),
+        "on_fps_slowest_decile": round(1.0 / sorted(on)[int(0.9 * (len(on) - 1))], 2),
+        "on_frames": len(on),
+        "levels": dict(used),
+        "seconds_to_full_quality": round(settle(app), 2),
+        "on_over_33ms": rates(on)["over_33ms"],
+        "still": rates(stepped(app, ARGS.still_frames)),
+        "playing": rates(playing(app, ARGS.seconds, ARGS.warmup)),
+    }
+
+
 def main() -> None:
     from playground.window.app import App
 
-    with App(size=ARGS.size, playing=False, vsync=False) as app:
-        for _ in range(3):  # the programs of the full-quality frame
-            app.step()
+    presets = ARGS.preset or [None]
+    if len(presets) == 1:  # one window for every round
+        with App(preset=presets[0], size=ARGS.size, playing=False, vsync=False) as app:
+            for _ in range(3):  # the programs of the full-quality frame
+                app.step()
+            rounds = [measured_round(app) for _ in range(ARGS.rounds)]
+    else:  # each round opens each preset's window in turn, so that the machine's drift falls on all alike
         rounds = []
         for _ in range(ARGS.rounds):
-            app.budget.enabled = False
-            off = [move(app) for _ in range(ARGS.off_frames)]
-            app.budget.enabled = True
-            on, used = moving(app, ARGS.seconds, ARGS.warmup)
-            rounds.append({
-                "off_fps": round(1.0 / statistics.median(off), 2),
-                "on_fps": round(1.0 / statistics.median(on), 2),
-                "on_fps_slowest_decile": round(1.0 / sorted(on)[int(0.9 * (len(on) - 1))], 2),
-                "on_frames": len(on),
-                "levels": dict(used),
-                "seconds_to_full_quality": round(settle(app), 2),
-                "on_over_33ms": rates(on)["over_33ms"],
-                "still": rates(stepped(app, ARGS.still_frames)),
-                "playing": rates(playing(app, ARGS.seconds, ARGS.warmup)),
-            })
+            for preset in presets:
+                with App(preset=preset, size=ARGS.size, playing=False, vsync=False) as app:
+                    for _ in range(3):
+                        app.step()
+                    rounds.append({"preset": str(preset), **measured_round(app)})
     print(json.dumps({"size": "x".join(map(str, ARGS.size)), "degrees_per_frame": ARGS.degrees,
                       "target_frame_ms": app.values["target_frame_ms"], "rounds": rounds}, indent=2))
 
@@ -128,5 +142,7 @@ if __name__ == "__main__":
     parser.add_argument("--warmup", type=float, default=4.0)
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--still-frames", type=int, default=60)
+    parser.add_argument("--preset", action="append", help="a preset (name or .toml) to open instead of the default; "
+                        "given more than once, each round measures each in turn")
     ARGS = parser.parse_args()
     main()
