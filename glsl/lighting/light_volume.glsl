@@ -69,11 +69,16 @@ float lightVolumeDepth(vec3 p) {
 }
 
 // The optical depth toward the sun from p: the first LIGHT_DETAIL_STEPS steps (at most u_lightSteps)
-// marched with the detail, the rest from the volume.
-float lightOpticalDepth(vec3 p, vec3 sunDir, NoiseLod lod) {
+// marched with the detail, each sampled at its fraction f (1/2: the midpoint; lighting/light_march.glsl),
+// the rest from the volume.
+float lightOpticalDepth(vec3 p, vec3 sunDir, NoiseLod lod, float f) {
     float ds = u_lightMarchLength / float(u_lightSteps);
     float tau = 0.0;
     for (int j = 0; j < LIGHT_DETAIL_STEPS; ++j)
-        tau += j < u_lightSteps ? cloudDensity(p + sunDir * ((float(j) + 0.5) * ds), lod) : 0.0;
+        tau += j < u_lightSteps ? cloudDensity(p + sunDir * ((float(j) + f) * ds), lod) : 0.0;
     return tau * (u_sigmaS + u_sigmaA) * ds + lightVolumeDepth(p);
+}
+
+float lightOpticalDepth(vec3 p, vec3 sunDir, NoiseLod lod) {
+    return lightOpticalDepth(p, sunDir, lod, 0.5);
 }

@@ -171,14 +171,16 @@ float marchedStep(inout vec4 state, inout float depthSum, float sigma, float dt,
     return before * stepShare(sigma, dt, HILLAIRE != 0);
 }
 
-// The optical depth toward the sun from p, a sample of density rho > 0 read at `lod` (0 where rho is 0).
-float sunOpticalDepth(vec3 p, vec3 sunDir, float rho, NoiseLod lod) {
+// The optical depth toward the sun from p, a sample of density rho > 0 read at `lod` (0 where rho is 0),
+// the light's samples at the fraction `along` of their steps, as the primary ones are.
+float sunOpticalDepth(vec3 p, vec3 sunDir, float rho, NoiseLod lod, float along) {
 #if VIEW == VIEW_PROFILE || VIEW == VIEW_DENSITY
     return 0.0;
 #elif LIGHT_VOLUME
-    return rho > 0.0 ? lightOpticalDepth(p, sunDir, lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
+    return rho > 0.0 ? lightOpticalDepth(p, sunDir, lod, along) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
 #else
-    return rho > 0.0 ? marchOpticalDepth(p, sunDir, true, lightStepsAt(lod), lod) + beyondMarchOpticalDepth(p, sunDir) : 0.0;
+    return rho > 0.0 ? marchOpticalDepth(p, sunDir, true, lightStepsAt(lod), lod, along)
+                       + beyondMarchOpticalDepth(p, sunDir) : 0.0;
 #endif
 }
 
@@ -368,7 +370,7 @@ void main() {
                 float ts = lit.at[k];
                 vec3 p = ro + rd * ts;
                 float rho = lit.rho[k];
-                float tauSun = sunOpticalDepth(p, sunDir, rho, noiseLod(ts, lodAt));
+                float tauSun = sunOpticalDepth(p, sunDir, rho, noiseLod(ts, lodAt), along);
                 state.rgb += sampleLight(p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc,
                                          lit.weight[k]);
                 ++k;

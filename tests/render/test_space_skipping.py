@@ -113,12 +113,17 @@ def test_a_walk_jumps_only_cells_without_cloud():
 
 def test_the_skipping_frame_matches_the_frame_without_it():
     """The jumps move where the long steps after them sample (their phase starts at a cell's edge),
-    and nothing else: the frame stays within a measured RMSE of the frame without them."""
+    and nothing else: the converged frame (the whole temporal window, which averages the phase's
+    and the jitter's per-frame noise) stays within a measured RMSE of the frame without them."""
     from playground.bench.ladder import rmse
 
-    plain = render(fast_values(space_skipping=False), (64, 36))
-    skipping = render(fast_values(space_skipping=True), (64, 36))
-    assert rmse(skipping, plain) < 0.0075
-    # Measured: RMSE 0.0057 (44.9 dB, largest difference 32/255). With the walk reading the cell next
-    # to the ray's along x (the nearest wrong code) 0.0096; with the height bound at a cell's entry
-    # alone 0.067.
+    r = renderer()
+    frames = []
+    for skipping in (False, True):
+        r.render_converged(fast_values(space_skipping=skipping), (64, 36))
+        frames.append(r.read())
+    assert rmse(frames[1], frames[0]) < 0.01
+    # Measured: RMSE 0.0024 (0.0026 before the light's samples were jittered too; one frame alone
+    # 0.0085 and 0.0075, too near the nearest wrong codes for a bound). With the height bound at a cell's
+    # entry alone 0.062. (The walk reading the cell next to the ray's along x, 0.0024, is caught by
+    # the test above: its walks jump cloud.)
