@@ -31,6 +31,23 @@ float stepShare(float sigmaT, float dx, bool hillaire) {
     return hillaire ? dx * oneMinusExpOverX(sigmaT * dx) : dx;
 }
 
+// Where along the step [t0, t0 + dt] of extinction sigmaT its light is found, at the frame's fraction f
+// of the step (render/jitter.glsl). Each point s of the step sends its light times the transmittance
+// from the step's start, sigmaT e^(-sigmaT s): Hillaire's step draws the point from that, the inverse of
+// the truncated exponential's distribution,
+//
+//   s = -ln(1 - f (1 - e^(-sigmaT dt))) / sigmaT,
+//
+// so that over the temporal window the step's light is its transmittance-weighted mean. A thin step's
+// point stays at f dt; a dense one's, hundreds of metres long far away, lies near the face the ray
+// enters by rather than wherever its one jittered sample fell (in a lit cloud's shadow or on its lit
+// face: the stratocumulus speckle). The naive sum, which does not attenuate within a step, keeps f dt.
+float lightPoint(float t0, float dt, float sigmaT, float f, bool hillaire) {
+    float x = sigmaT * dt;
+    if (!hillaire || x < 1e-3) return t0 + f * dt;
+    return t0 - log(1.0 - f * (1.0 - exp(-x))) / sigmaT;
+}
+
 // One step of the march state (rgb: L, a: T): Hillaire's step when hillaire is true, else the naive
 // sum. The clouds pass applies the same share (render/clouds.frag, marchedStep), keeping a step's
 // light to find after its stretch is marched.

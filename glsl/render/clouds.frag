@@ -343,7 +343,7 @@ void main() {
                         emptyRun = empty ? emptyRun + 1 : 0;
                         float rho = empty ? 0.0 : fullDensity(p, cheap, lod);
                         if (rho > 0.0) {
-                            lit.at[lit.count] = ts;
+                            lit.at[lit.count] = lightPoint(t - dt, dt, sigmaT * rho, along, HILLAIRE != 0);
                             lit.rho[lit.count] = rho;
                             lit.weight[lit.count] = marchedStep(state, depthSum, sigmaT * rho, dt, ts);
                             ++lit.count;
@@ -396,10 +396,14 @@ void main() {
         float tauSun = 0.0;
   #else
         float rho = referenceDensity(p);
-        float tauSun = referenceOpticalDepth(p, sunDir);
+        vec3 lp = ro + rd * lightPoint(t - dt, dt, sigmaT * rho, along, HILLAIRE != 0);  // where the step's light is found, as above
+        float tauSun = referenceOpticalDepth(lp, sunDir);
+  #endif
+  #if VIEW == VIEW_PROFILE || VIEW == VIEW_DENSITY
+        vec3 lp = p;
   #endif
         float weight = marchedStep(state, depthSum, sigmaT * rho, dt, ts);
-        state.rgb += sampleLight(p, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(p)), abc, weight);
+        state.rgb += sampleLight(lp, rho, tauSun, cosTheta, SUN_LIGHT * sunlightAt(light, layerFraction(lp)), abc, weight);
         done = state.a < u_earlyExitTransmittance;
     }
 #endif

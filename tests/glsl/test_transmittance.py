@@ -133,3 +133,31 @@ def test_naive_sum_overshoots_with_long_steps(probe):
     got = march(probe, sigma_t, rho, length, steps, hillaire=False)
     exact = slab_radiance(sigma_t, rho, length)
     assert np.all(got[:, :3] / exact - 1 > 0.10)
+
+
+# --- where a step's light is found ------------------------------------------------------------
+
+@pytest.mark.parametrize("sigma_t, dt", [(0.05, 300.0), (0.01, 300.0), (0.2, 50.0), (1e-7, 100.0)])
+def test_hillaires_step_finds_its_light_by_the_steps_own_transmittance(probe, sigma_t, dt):
+    """lightPoint over a window of N stratified fractions f = (k + 1/2) / N: the points' mean and mean
+    square are those of the exponential truncated to the step, the transmittance-weighted distribution
+    (analytic: E[s] = 1/sigma - dt e^(-x) / (1 - e^(-x)), x = sigma dt, E[s^2] by parts), within 1e-3
+    of dt; a thin step's point is f dt; the naive sum's always f dt. Measured worst 1.1e-5 of dt (mean),
+    7.9e-5 (root mean square).
+    Planted: the point at f dt for Hillaire's step too -> its mean 150 against 20.0 m (sigma 0.05)."""
+    n = 2000
+    f = (np.arange(n) + 0.5) / n
+    got = probe("lightPoint(0.0, dt, sigmaT, f, true)", includes=["lighting/integration.glsl"],
+                dt=np.full(n, dt), sigmaT=np.full(n, sigma_t), f=f).astype(np.float64)
+    x = sigma_t * dt
+    if x < 1e-3:
+        assert_allclose(got, f * dt, rtol=0, atol=1e-3 * dt)
+    else:
+        z = -np.expm1(-x)  # 1 - e^(-x)
+        mean = 1.0 / sigma_t - dt * np.exp(-x) / z
+        square = (2.0 / sigma_t ** 2 - np.exp(-x) * (dt ** 2 + 2 * dt / sigma_t + 2.0 / sigma_t ** 2)) / z
+        assert abs(got.mean() - mean) < 1e-3 * dt, (got.mean(), mean)
+        assert abs(np.sqrt((got ** 2).mean()) - np.sqrt(square)) < 1e-3 * dt
+    naive = probe("lightPoint(0.0, dt, sigmaT, f, false)", includes=["lighting/integration.glsl"],
+                  dt=np.full(n, dt), sigmaT=np.full(n, sigma_t), f=f).astype(np.float64)
+    assert_allclose(naive, f * dt, rtol=1e-6, atol=1e-4)

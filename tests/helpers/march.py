@@ -168,11 +168,21 @@ def march(values: Mapping, size: tuple[int, int], density: Density) -> dict:
     rays = camera_rays(values, size).reshape(-1, 3)
     marches = [march_steps(layer_segment(eye, d, values), values) for d in rays]
     points = np.concatenate([eye + ts[:, None] * d for (ts, _), d in zip(marches, rays)] + [np.zeros((0, 3))])
-    lights = light_points(points, sun, values)
-    rho_all = density(np.concatenate([points, lights.reshape(-1, 3)]))
-    rho, rho_light = rho_all[: len(points)], rho_all[len(points):].reshape(lights.shape[:2])
+    rho = density(points)
+    # Each step's light is found where its own transmittance draws it (lighting/integration.glsl's
+    # lightPoint, at the middle fraction 1/2): s = -ln(1 - (1 - e^(-x)) / 2) / (sigma_t rho) from its start.
+    starts = np.concatenate([ts - dt / 2 for ts, dt in marches] + [np.zeros(0)])
+    lengths = np.concatenate([dt for _, dt in marches] + [np.zeros(0)])
+    directions = np.concatenate([np.repeat(d[None], len(ts), 0) for (ts, _), d in zip(marches, rays)] + [np.zeros((0, 3))])
+    sigma = sigma_t * rho
+    x = sigma * lengths
+    thick = x >= 1e-3
+    offset = np.where(thick, -np.log1p(np.expm1(-x) / 2) / np.where(thick, sigma, 1.0), lengths / 2)
+    lit = eye + (starts + offset)[:, None] * directions
+    lights = light_points(lit, sun, values)
+    rho_light = density(lights.reshape(-1, 3)).reshape(lights.shape[:2])
     tau_sun = rho_light.sum(axis=1) * sigma_t * values["light_march_length"] / values["light_steps"]
-    h = (altitude(points, values["planet_radius"]) - values["cloud_bottom"]) / (values["cloud_top"] - values["cloud_bottom"])
+    h = (altitude(lit, values["planet_radius"]) - values["cloud_bottom"]) / (values["cloud_top"] - values["cloud_bottom"])
     ambient = ambient_radiance(h, values)
 
     out = {view: np.zeros((len(rays), 4)) for view in TERMS}

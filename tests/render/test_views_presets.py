@@ -73,7 +73,9 @@ def reference_march():
 def test_the_march_matches_a_numpy_reference(reference_march):
     """The final clouds and the single, multiple and ambient views, radiance and transmittance
     per pixel, equal a numpy march of the same rays: Wrenninge's octaves with Jendersie and
-    d'Eon's phase, the graded ambient light, Hillaire's step and the early exit."""
+    d'Eon's phase, the graded ambient light, Hillaire's step (each step's light found where the step's own
+    transmittance draws it) and the early exit. Planted: the light at the step's sample for Hillaire's step
+    too (lightPoint returning f dt) -> 96 of the final view's 576 values outside the bound."""
     values, want = reference_march
     cloudy = want["final"][..., 3] < 0.5
     assert cloudy.sum() >= 10 and want["exited"].sum() >= 5 and (cloudy & ~want["exited"]).any()
