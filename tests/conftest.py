@@ -82,12 +82,14 @@ def probe(ctx: moderngl.Context) -> Callable[..., np.ndarray]:
     return run
 
 
-#: The longest test files (their share of a cold run's time, measured with --durations=0), started first: under
+#: The longest test files (their share of a run's time, measured with --durations=0 at 43c2501), started first: under
 #: pytest-xdist's --dist loadfile a file runs whole on one process, and a long one dealt out last keeps the other
 #: process idle to the end.
-LONGEST_FIRST = ("glsl/test_model.py", "notebook/test_notebook.py", "window/test_app.py", "window/test_hot_reload.py", "window/test_truth_readout.py",
-                 "glsl/test_environment.py", "window/test_tour.py", "bench/test_ladder.py", "window/test_faults.py",
-                 "test_example_project.py", "render/test_ground_cull.py", "render/test_ladder.py", "test_cli.py")
+LONGEST_FIRST = ("notebook/test_notebook.py", "bench/test_motion.py", "truth/test_truth_set.py", "glsl/test_model.py",
+                 "window/test_app.py", "test_example_project.py", "window/test_truth_readout.py", "bench/test_ladder.py",
+                 "window/test_hot_reload.py", "render/test_sequence.py", "window/test_faults.py", "window/test_tour.py",
+                 "glsl/test_environment.py", "render/test_ground_cull.py", "test_cli.py", "render/test_taa.py",
+                 "render/test_ladder.py")
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
