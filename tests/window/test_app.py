@@ -8,6 +8,7 @@ the window as shown, panel included (``last_frame``).
 from __future__ import annotations
 
 import os
+import time
 from pathlib import Path
 
 import numpy as np
@@ -323,6 +324,13 @@ def test_unknown_keys_in_a_preset_are_reported(make_app, tmp_path):
     assert app.values["erosion"] == 0.8
 
 
+def frames_until(app, done, seconds: float = 5.0) -> None:
+    """Frames until done() holds, for at most ``seconds`` of wall time."""
+    end = time.perf_counter() + seconds
+    while not done() and time.perf_counter() < end:
+        frames(app)
+
+
 def test_a_preset_with_a_wrong_value_changes_nothing_and_its_fix_applies_live(make_app, tmp_path):
     app = make_app(size=(160, 100))
     app.set_param("erosion", 0.9)  # a slider moved by hand
@@ -338,20 +346,16 @@ def test_a_preset_with_a_wrong_value_changes_nothing_and_its_fix_applies_live(ma
 
     # The file is watched: the fix applies, the hand-moved slider keeps its value.
     path.write_text('description = "fixed"\n[params]\ncoverage = 0.25\n')
-    for _ in range(10):
-        frames(app)
-        if not app.overlay_lines():
-            break
+    # Frames for up to 5 s, not a count: a converged still view's frames are not rendered again and can
+    # pass within the watcher's settle time.
+    frames_until(app, lambda: not app.overlay_lines())
     assert app.overlay_lines() == []
     assert app.values["coverage"] == 0.25 and app.values["erosion"] == 0.9
 
     # An edit of one value applies that value only.
     app.set_param("sun_elevation", 20.0)
     path.write_text('description = "fixed"\n[params]\ncoverage = 0.25\nsigma_s = 0.08\n')
-    for _ in range(10):
-        frames(app)
-        if app.values["sigma_s"] == 0.08:
-            break
+    frames_until(app, lambda: app.values["sigma_s"] == 0.08)
     assert app.values["sigma_s"] == 0.08 and app.values["sun_elevation"] == 20.0 and app.values["erosion"] == 0.9
 
 
