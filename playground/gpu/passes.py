@@ -300,6 +300,11 @@ class Pass:
         """Whether the pass compiles ``shader`` (a path relative to the glsl root) as a stage of its program."""
         return shader in (self.fragment, self.vertex or FULLSCREEN_VERTEX)
 
+    def keyed(self, name: str) -> bool:
+        """For a cached pass: whether a change of the uniform ``name``, which its program reads, makes it run
+        again (default: every one; a pass that shares its program with another leaves out the other's)."""
+        return True
+
     def extra_uniforms(self, renderer: PassHost, frame, first_unit: int) -> dict[str, Any]:
         """Uniforms of the pass's own, beside the schema's and the frame's; texture units from ``first_unit`` are free."""
         return {}

@@ -65,6 +65,11 @@ def _separable_upsample(values: Mapping[str, Any]) -> bool:
     return upsampled(values) and values["upsample_filter"] in ("catmull-rom", "edge-aware")
 
 
+#: The uniforms of each cloud shadow map's frame (glsl/shadow/shadow_frame.glsl).
+NEAR_SHADOW_FRAME = ("u_shadowOrigin", "u_shadowExtent", "u_shadowMapSize")
+FAR_SHADOW_FRAME = ("u_farShadowOrigin", "u_farShadowExtent", "u_farShadowMapSize")
+
+
 @dataclass
 class ShadowMapPass(Pass):
     """A cloud shadow map's pass: the near map, or with ``far`` the far one (``u_farShadowPass``)."""
@@ -73,6 +78,12 @@ class ShadowMapPass(Pass):
 
     def extra_uniforms(self, renderer, frame, first_unit: int) -> dict[str, Any]:
         return {"u_farShadowPass": self.far}
+
+    def keyed(self, name: str) -> bool:
+        """Not the other map's frame: the two passes share one program, which reads both, but each map's
+        texels follow its own frame alone (a camera crossing a step of the near map's origin remade the far
+        map too)."""
+        return name not in (NEAR_SHADOW_FRAME if self.far else FAR_SHADOW_FRAME)
 
 
 def default_passes() -> list[Pass]:

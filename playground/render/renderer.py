@@ -385,7 +385,7 @@ class Renderer:
             if state.reads is None:
                 state.reads = tuple(name for name in frame.uniforms if name in set(program))
             # The program's sources, not the object: a define the shader does not read keeps the result.
-            key = (program.extra or id(program), tuple(_hashable(frame.uniforms[n]) for n in state.reads),
+            key = (program.extra or id(program), tuple(_hashable(frame.uniforms[n]) for n in state.reads if p.keyed(n)),
                    tuple(frame.versions.get(s) for s in p.inputs.values()), fbo.size)
             if not p.needs_run(key):
                 p.publish(frame, fbo)

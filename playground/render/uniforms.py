@@ -23,15 +23,24 @@ def render_size(values: Mapping[str, Any], size: tuple[int, int]) -> tuple[int, 
     return (-(-size[0] // scale), -(-size[1] // scale))
 
 
+#: The shadow maps' origins move in steps of this many of their texels: a camera moving across a map
+#: rebuilds both maps once a step rather than at every texel (an orbit in the window at 1280x720: in one
+#: frame of four, 14 ms of a 33 ms budget each time), and sits at most this many texels off the map's
+#: centre: 3 % of the near map's half-width, 6 % of the far one's at the defaults.
+SHADOW_ORIGIN_STEP_TEXELS = 4
+
+
 def shadow_origin(values: Mapping[str, Any], far: bool = False) -> tuple[float, float]:
-    """The shadow map's origin o (glsl/shadow/shadow_frame.glsl): the camera's (x, z) snapped to the map's
-    texel grid, so that the map does not swim as the camera moves. Computed here rather than in the
-    shader so that the map, a cached pass keyed on what it reads, is rebuilt only when o moves, not
-    at every step of a moving camera. ``far``: the far map's (far_shadow_extent, far_shadow_map_size)."""
+    """The shadow map's origin o (glsl/shadow/shadow_frame.glsl): the camera's (x, z) snapped to a grid of
+    SHADOW_ORIGIN_STEP_TEXELS of the map's texels, so that the map does not swim as the camera moves.
+    Computed here rather than in the shader so that the map, a cached pass keyed on what it reads, is
+    rebuilt only when o moves, not at every step of a moving camera. ``far``: the far map's
+    (far_shadow_extent, far_shadow_map_size)."""
     prefix = "far_" if far else ""
-    texel = 2.0 * float(values[f"{prefix}shadow_extent"]) / int(values[f"{prefix}shadow_map_size"])
+    step = 2.0 * float(values[f"{prefix}shadow_extent"]) / int(values[f"{prefix}shadow_map_size"]) \
+        * SHADOW_ORIGIN_STEP_TEXELS
     x, _, z = values["camera_position"]
-    return (math.floor(x / texel) * texel, math.floor(z / texel) * texel)
+    return (math.floor(x / step) * step, math.floor(z / step) * step)
 
 
 @functools.lru_cache(maxsize=None)

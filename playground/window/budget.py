@@ -38,6 +38,8 @@ CLOUDS_PIXEL_WEIGHT = 10.0
 SHADOW_MAP_MIN = 16
 #: Fewest texels per side of the light volume's slices at a coarse level.
 LIGHT_VOLUME_MIN = 32
+#: Fewest density samples of a shadow-map ray at a coarse level.
+SHADOW_STEPS_MIN = 6
 #: Weight of the newest frame time in a level's running estimate.
 SMOOTHING = 0.5
 #: Seconds after which a level's own measurement gives way to the prediction from the other levels, so
@@ -59,12 +61,15 @@ class Level:
         return (-(-window[0] // self.divisor), -(-window[1] // self.divisor))
 
     def apply(self, values: Mapping[str, Any]) -> dict[str, Any]:
-        """The values this level renders: the scales replaced, the shadow map's side and the light volume's
-        divided like the tables' (both follow the camera, so a moving view makes them anew every frame)."""
+        """The values this level renders: the scales replaced, the shadow map's side, its rays' samples and
+        the light volume's side divided like the tables' (both follow the camera, so a moving view makes them
+        anew once it has moved a step of their origins: a map of a quarter of the texels, with all its rays'
+        samples, took 10-15 ms of a 33 ms frame in the window at 1280x720)."""
         shrink = RENDER_SCALES[self.table_scale] // RENDER_SCALES[values["table_scale"]]
         side = lambda name, least: min(max(least, values[name] // shrink), values[name])  # noqa: E731
         return {**values, "render_scale": self.render_scale, "table_scale": self.table_scale,
                 "shadow_map_size": side("shadow_map_size", SHADOW_MAP_MIN),
+                "shadow_steps": side("shadow_steps", SHADOW_STEPS_MIN),
                 "light_volume_size": side("light_volume_size", LIGHT_VOLUME_MIN)}
 
     def relative_cost(self) -> float:

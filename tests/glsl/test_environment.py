@@ -521,8 +521,8 @@ def test_the_look_up_tables_are_rebuilt_only_when_what_they_read_changes():
     after_move = ran(runs_after(r, moved))
     assert "aerial_perspective_lut" in after_move and not after_move & {"transmittance_lut", "multiscattering_lut",
                                                                         "cloud_shadow"}
-    across = schema.override(moved, {"camera_position": (-2500.0, 900.0, 2600.0)}, "test")
-    assert "cloud_shadow" in ran(runs_after(r, across))  # into the next texel
+    across = schema.override(moved, {"camera_position": (-2500.0, 900.0, 10100.0)}, "test")
+    assert "cloud_shadow" in ran(runs_after(r, across))  # into the next step of the origin (4 texels: 10 km)
     # The wind moves the clouds: a new shadow map, and the tables that read it (the light shafts'
     # aerial volume, the sky's ambient light with its shadowed ground).
     assert ran(runs_after(r, across, time=5.0)) == {"cloud_shadow", "aerial_perspective_lut", "sky_ambient_lut"}
@@ -609,3 +609,36 @@ def test_every_atmosphere_and_environment_parameter_is_refused_out_of_range(caps
     assert lines[0].startswith(f"playground: --set: {name}={value}: "), lines[0]
     if message is not None:
         assert lines[0].endswith(message), lines[0]
+
+
+def test_each_shadow_map_is_made_anew_only_when_its_own_origin_moves_a_step():
+    """The origins move in whole steps of SHADOW_ORIGIN_STEP_TEXELS texels (render/uniforms.py), the camera
+    within a step of them; and the near and far maps, one program reading both frames, each rerun only
+    for its own (ShadowMapPass.keyed). Planted: keyed always True -> the far map reruns at the near map's
+    step (the second check fails); the origin snapped to single texels -> the map reruns at the first move."""
+    from playground.render.uniforms import SHADOW_ORIGIN_STEP_TEXELS, shadow_origin
+
+    r = renderer()
+    sizes = dict(coverage=0.5, far_shadows=True, shadow_map_size=16, far_shadow_map_size=16)
+    texel, far_texel = 2 * 20000.0 / 16, 2 * 160000.0 / 16
+    step, far_step = SHADOW_ORIGIN_STEP_TEXELS * texel, SHADOW_ORIGIN_STEP_TEXELS * far_texel
+    base = fast_values(camera_position=(0.3 * step, 900.0, 0.2 * step), **sizes)
+    assert shadow_origin(base) == (0.0, 0.0) and shadow_origin(base, far=True) == (0.0, 0.0)
+
+    def counts(values):
+        before = {n: r.pass_named(n).runs for n in ("cloud_shadow", "cloud_shadow_far")}
+        r.render(values, (8, 8))
+        return {n: r.pass_named(n).runs - before[n] for n in before}
+
+    counts(base)
+    # Two texels on: the same step, neither map anew.
+    nudged = fast_values(camera_position=(0.3 * step + 2 * texel, 900.0, 0.2 * step), **sizes)
+    assert counts(nudged) == {"cloud_shadow": 0, "cloud_shadow_far": 0}
+    # The near map's next step, inside the far map's: the near map alone.
+    near_step = fast_values(camera_position=(1.3 * step, 900.0, 0.2 * step), **sizes)
+    assert shadow_origin(near_step) == (step, 0.0) and shadow_origin(near_step, far=True) == (0.0, 0.0)
+    assert counts(near_step) == {"cloud_shadow": 1, "cloud_shadow_far": 0}
+    # The far map's next step: both.
+    far = fast_values(camera_position=(1.1 * far_step, 900.0, 0.2 * step), **sizes)
+    assert shadow_origin(far, far=True) == (far_step, 0.0)
+    assert counts(far) == {"cloud_shadow": 1, "cloud_shadow_far": 1}

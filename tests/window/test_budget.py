@@ -142,6 +142,10 @@ def test_levels_never_finer_than_the_values_and_shrink_the_shadow_map_like_the_t
     assert ladder[0].apply(values) == values
     assert ladder[1].apply(values)["shadow_map_size"] == 128
     assert ladder[-1].apply(values)["shadow_map_size"] == 64
+    # and its rays' samples alike, never below SHADOW_STEPS_MIN
+    assert [lv.apply(values)["shadow_steps"] for lv in ladder] == [24, 12, 6, 6, 6]
+    assert ladder[-1].apply({**values, "shadow_steps": 8})["shadow_steps"] == 6
+    assert ladder[-1].apply({**values, "shadow_steps": 4})["shadow_steps"] == 4
     # the light volume follows the camera too: its slices shrink alike, never below 32 texels
     assert [lv.apply(values)["light_volume_size"] for lv in ladder] == [256, 128, 64, 64, 64]
     assert ladder[-1].apply({**values, "light_volume_size": 64})["light_volume_size"] == 32
