@@ -76,7 +76,7 @@ Footprint groundFootprint(vec3 rd, vec3 drdx, vec3 drdy, vec3 p, float t) {
 }
 
 void main() {
-    vec2 uv = gl_FragCoord.xy / u_resolution;
+    vec2 uv = gl_FragCoord.xy / u_targetSize;  // the output's size, or a share of it (background_scale)
     vec3 ro = u_cameraPosition, rd = cameraRay(uv), sunDir = sunDirection();
     vec3 drdx = dFdx(rd), drdy = dFdy(rd);  // here, where every pixel of the group runs (uniform control flow)
     float tGround = groundDistance(ro, rd);

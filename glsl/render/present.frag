@@ -29,7 +29,7 @@
 
 uniform sampler2D u_clouds;      // the resolved window at the render resolution
 uniform sampler2D u_upsampleRows; // its rows interpolated along x at the output width (SEPARABLE_UPSAMPLE)
-uniform sampler2D u_background;  // L0 at the output resolution (render/background.frag)
+uniform sampler2D u_background;  // L0 at the output resolution or a share of it (render/background.frag)
 
 out vec4 o_color;
 
@@ -75,6 +75,15 @@ vec4 cloudsAt(vec2 fragCoord) {
 #endif
 }
 
+#if BACKGROUND
+// L0 at the output pixel: the background's own texel at the output's size, or with a reduced background
+// (background_scale) its bilinear stretch.
+vec3 backgroundAt(vec2 pixel) {
+    if (textureSize(u_background, 0) == ivec2(u_resolution)) return texelFetch(u_background, ivec2(pixel), 0).rgb;
+    return texture(u_background, pixel / u_resolution).rgb;
+}
+#endif
+
 void main() {
     vec4 clouds = cloudsAt(gl_FragCoord.xy);
 #if SPLIT_VIEW
@@ -82,7 +91,7 @@ void main() {
 #endif
 // BACKGROUND (set by the pipeline): 1 in the views that show the background or a term of it.
 #if BACKGROUND
-    vec3 behind = texelFetch(u_background, ivec2(gl_FragCoord.xy), 0).rgb;
+    vec3 behind = backgroundAt(gl_FragCoord.xy);
 #endif
 #if VIEW == VIEW_FINAL
   #if DIFFERENCE_VIEW

@@ -65,6 +65,17 @@ def _separable_upsample(values: Mapping[str, Any]) -> bool:
     return upsampled(values) and values["upsample_filter"] in ("catmull-rom", "edge-aware")
 
 
+@dataclass
+class BackgroundPass(Pass):
+    """What lies behind the clouds, at the output's size or, with ``background_scale``, at half or a quarter
+    of it, which the present pass stretches bilinear (glsl/render/present.frag's backgroundAt; at the
+    output's size it reads each texel as it is)."""
+
+    def target_size(self, frame) -> tuple[int, int]:
+        scale = RENDER_SCALES[frame.values["background_scale"]]
+        return tuple(-(-side // scale) for side in frame.size)
+
+
 #: The uniforms of each cloud shadow map's frame (glsl/shadow/shadow_frame.glsl).
 NEAR_SHADOW_FRAME = ("u_shadowOrigin", "u_shadowExtent", "u_shadowMapSize")
 FAR_SHADOW_FRAME = ("u_farShadowOrigin", "u_farShadowExtent", "u_farShadowMapSize")
@@ -145,10 +156,11 @@ def default_passes() -> list[Pass]:
         *truth_passes(),
         # What lies behind the clouds (the sky, the ground through the air) at the output's size, cached:
         # a still view evaluates it once. Float32: the sun's disc overflows a half float.
-        Pass("background", "render/background.frag",
-             inputs={**shadow, **transmittance, "u_skyViewLut": "sky_view_lut", "u_skyAmbientLut": "sky_ambient_lut",
-                     "u_aerialPerspectiveLut": "aerial_perspective_lut", "u_landMap": "ground.land"},
-             size=Size.OUTPUT, cached=True, enabled=shows_background, filter=moderngl.NEAREST),
+        BackgroundPass("background", "render/background.frag",
+                       inputs={**shadow, **transmittance, "u_skyViewLut": "sky_view_lut",
+                               "u_skyAmbientLut": "sky_ambient_lut", "u_aerialPerspectiveLut": "aerial_perspective_lut",
+                               "u_landMap": "ground.land"},
+                       cached=True, enabled=shows_background),
         # The first pass of the separable upsample of a reduced clouds pass (render/upsample.glsl).
         Pass("upsample_rows", "render/upsample_rows.frag", inputs={"u_clouds": "resolve"}, size=Size.ROWS,
              enabled=_separable_upsample, filter=moderngl.NEAREST),

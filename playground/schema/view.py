@@ -28,6 +28,11 @@ PARAMS: tuple[Param, ...] = (
     param("render_scale", "choice", "full", "output",
        "Resolution of the clouds pass: each side of the output, half or quarter of it (rounded up), upsampled to the output.",
        kind="host", choices=("full", "half", "quarter")),
+    param("background_scale", "choice", "full", "output",
+       "Resolution of what lies behind the clouds (the sky, the ground through the air): each side of the output, "
+       "half or quarter of it (rounded up), stretched bilinear to the output. The live window lowers it while the "
+       "view moves, where the whole background is made anew at every move.",
+       kind="host", choices=("full", "half", "quarter")),
     param("temporal_upscale", "bool", False, "output",
        "Temporal upscaling (Nubis): each frame marches one render pixel of every 4x4 block, in an order that "
        "covers the block in 16 frames, and the others are the history reprojected by the camera's motion and "

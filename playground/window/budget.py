@@ -40,6 +40,10 @@ SHADOW_MAP_MIN = 16
 LIGHT_VOLUME_MIN = 32
 #: Fewest density samples of a shadow-map ray at a coarse level.
 SHADOW_STEPS_MIN = 6
+#: The background's scale below the values' own level: at the coarsest (a quarter of the window) its pass took
+#: 7-9 ms of an 18 ms scene at the window's share of the output, 2 at half of it; a quarter, four times
+#: coarser than the frame, blurs the horizon across 16 window pixels.
+BACKGROUND_SCALE = "half"
 #: Weight of the newest frame time in a level's running estimate.
 SMOOTHING = 0.5
 #: Seconds after which a level's own measurement gives way to the prediction from the other levels, so
@@ -55,6 +59,7 @@ class Level:
     render_scale: str
     table_scale: str = "full"
     divisor: int = 1
+    background_scale: str = "full"
 
     def size(self, window: tuple[int, int]) -> tuple[int, int]:
         """The frame's size for a window of ``window`` pixels (each side divided, rounded up)."""
@@ -68,6 +73,7 @@ class Level:
         shrink = RENDER_SCALES[self.table_scale] // RENDER_SCALES[values["table_scale"]]
         side = lambda name, least: min(max(least, values[name] // shrink), values[name])  # noqa: E731
         return {**values, "render_scale": self.render_scale, "table_scale": self.table_scale,
+                "background_scale": self.background_scale,
                 "shadow_map_size": side("shadow_map_size", SHADOW_MAP_MIN),
                 "shadow_steps": side("shadow_steps", SHADOW_STEPS_MIN),
                 "light_volume_size": side("light_volume_size", LIGHT_VOLUME_MIN)}
@@ -79,7 +85,7 @@ class Level:
 
     def label(self) -> str:
         frame = f", 1/{self.divisor} of the window" if self.divisor > 1 else ""
-        return f"clouds {self.render_scale}, tables {self.table_scale}{frame}"
+        return f"clouds {self.render_scale}, tables {self.table_scale}, background {self.background_scale}{frame}"
 
 
 def _coarser(a: str, b: str) -> str:
@@ -88,11 +94,13 @@ def _coarser(a: str, b: str) -> str:
 
 def levels(values: Mapping[str, Any]) -> tuple[Level, ...]:
     """Finest first: the values' own scales, then half and quarter clouds and tables (never finer than the
-    values'), then the quarter at smaller frames."""
-    own = Level(values["render_scale"], values["table_scale"])
+    values'), then the quarter at smaller frames; below the values' own level the background at half
+    (BACKGROUND_SCALE), where a moving view makes all of it anew every frame."""
+    own = Level(values["render_scale"], values["table_scale"], background_scale=values["background_scale"])
     ladder = [own]
     for scale, divisor in [("half", 1), ("quarter", 1)] + [("quarter", d) for d in OUTPUT_DIVISORS[1:]]:
-        level = Level(_coarser(own.render_scale, scale), _coarser(own.table_scale, scale), divisor)
+        level = Level(_coarser(own.render_scale, scale), _coarser(own.table_scale, scale), divisor,
+                      _coarser(own.background_scale, BACKGROUND_SCALE))
         if level not in ladder:
             ladder.append(level)
     return tuple(ladder)

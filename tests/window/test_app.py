@@ -418,7 +418,7 @@ def test_the_frame_budget_coarsens_a_moving_view_and_refines_a_still_one(make_ap
     # the coarsest; without the budget they stay (160, 256).
     assert moving[-1].shape == (40, 64, 3)
     assert app.renderer._last.render_size == (16, 10)
-    assert app.budget.status().startswith("moving: clouds quarter, tables quarter, 1/4 of the window")
+    assert app.budget.status().startswith("moving: clouds quarter, tables quarter, background half, 1/4 of the window")
     frame(lambda: app.set_params(view))  # back where it started: the last move
 
     still = [frame() for _ in range(n)]  # each frame 1 s: the 0.25 s hold is past at the first

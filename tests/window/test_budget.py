@@ -140,6 +140,10 @@ def test_levels_never_finer_than_the_values_and_shrink_the_shadow_map_like_the_t
         ("half", "full", 1), ("half", "half", 1), ("quarter", "quarter", 1), ("quarter", "quarter", 2),
         ("quarter", "quarter", 4)]
     assert ladder[0].apply(values) == values
+    # below the values' own level the background at half (never finer than the values')
+    assert [lv.apply(values)["background_scale"] for lv in ladder] == ["full", "half", "half", "half", "half"]
+    assert {lv.apply({**values, "background_scale": "quarter"})["background_scale"] for lv in levels(
+        {**values, "background_scale": "quarter"})} == {"quarter"}
     assert ladder[1].apply(values)["shadow_map_size"] == 128
     assert ladder[-1].apply(values)["shadow_map_size"] == 64
     # and its rays' samples alike, never below SHADOW_STEPS_MIN
