@@ -9,6 +9,22 @@ from ..phase import phase_curves
 from .host import WindowHost
 
 
+#: Most points a line of the cost plot draws: the history's frames go into this many buckets of consecutive
+#: frames, each drawn as its slowest, so that a spike still shows. The plot is about 360 pixels wide. With the
+#: history full (600 frames, a dozen lines), ImGui's draw in a moving window at 1280x720 took 8.7 ms, and
+#: 7.8 ms with the buckets (llvmpipe, one run each).
+PLOT_POINTS = 120
+
+
+def bucketed(xs: np.ndarray, ys: np.ndarray, n: int = PLOT_POINTS) -> tuple[np.ndarray, np.ndarray]:
+    """(xs, ys) in at most ``n`` buckets of consecutive points: each bucket's last x and its largest y (NaN
+    where all of its ys are)."""
+    if len(xs) <= n:
+        return xs, ys
+    edges = np.linspace(0, len(xs), n + 1).astype(int)
+    return xs[edges[1:] - 1], np.fmax.reduceat(ys, edges[:-1])
+
+
 class Plots:
     """The cost and phase-function window."""
 
@@ -53,11 +69,11 @@ class Plots:
         if implot.begin_plot("##cost", (-1, 170)):
             implot.setup_axes("seconds ago", "ms", 0, implot.AxisFlags_.auto_fit)
             implot.setup_axis_limits(implot.ImAxis_.x1, min(-10.0, float(xs[0])), 0.0, implot.Cond_.always)
-            implot.plot_line("CPU frame", xs, np.ascontiguousarray(hist[:, 1]))
-            implot.plot_line("GPU total", xs, np.ascontiguousarray(hist[:, 2]))
+            implot.plot_line("CPU frame", *bucketed(xs, np.ascontiguousarray(hist[:, 1])))
+            implot.plot_line("GPU total", *bucketed(xs, np.ascontiguousarray(hist[:, 2])))
             for name in timings:
                 ys = np.asarray([p.get(name, np.nan) for *_, p in app.history], dtype=np.float64)
-                implot.plot_line(f"GPU {name}", xs, ys)
+                implot.plot_line(f"GPU {name}", *bucketed(xs, ys))
             implot.end_plot()
 
     def _draw_phase(self) -> None:

@@ -124,3 +124,21 @@ def test_the_error_text_of_an_undecodable_file_has_its_line(tmp_path):
     lines = overlay.error_lines(err.value)
     assert lines[0].startswith(f"{display_path(bad.resolve())}:2: not UTF-8 text (byte 21)")
     assert lines[1] == "      2 | float b; // \ufffd"
+
+
+def test_the_cost_plot_draws_at_most_its_points_and_keeps_every_spike():
+    """playground/window/plots.py's bucketed: 600 frames into 120 points, each bucket its slowest frame, so a
+    one-frame spike still shows at its time; a pass missing from some frames (NaN) is left out of their
+    buckets, not made NaN. Planted: each bucket's mean (np.add.reduceat / counts) -> the spike 60 ms reads 24."""
+    from playground.window.plots import PLOT_POINTS, bucketed
+
+    xs = np.linspace(-10.0, 0.0, 600)
+    ys = np.full(600, 15.0)
+    ys[317] = 60.0
+    ys[:40] = np.nan  # a pass that started late
+    bx, by = bucketed(xs, ys)
+    assert len(bx) == len(by) == PLOT_POINTS
+    assert np.nanmax(by) == 60.0 and abs(bx[np.nanargmax(by)] - xs[317]) <= 5 * (xs[1] - xs[0])
+    assert np.isnan(by[:8]).all() and not np.isnan(by[8:]).any()
+    short = np.arange(50.0)
+    assert bucketed(short, short)[1] is short  # fewer points than the plot's: as they are
