@@ -44,6 +44,15 @@ SHADOW_STEPS_MIN = 6
 #: 7-9 ms of an 18 ms scene at the window's share of the output, 2 at half of it; a quarter, four times
 #: coarser than the frame, blurs the horizon across 16 window pixels.
 BACKGROUND_SCALE = "half"
+#: A level fits when its expected frame time is at most this share of the target: frame times spread about
+#: their running estimate (in the moving window at 1280x720 the slowest tenth of frames took about 1.25 times
+#: the median), and the target is for each frame, not for their mean.
+FIT_SHARE = 0.8
+#: A level not timed lately whose predicted time is within this factor of fitting is tried, at most once in
+#: EXPIRY_S: the prediction, a line through levels of other sizes, counts the finer levels' tables and maps as
+#: if they grew with the frame, and at the coarse levels they do not (a quarter clouds pass into half the
+#: window predicted at 42 ms from the full level and the quarter window's 15, measured 19-25).
+TRY_FACTOR = 2.0
 #: Weight of the newest frame time in a level's running estimate.
 SMOOTHING = 0.5
 #: Seconds after which a level's own measurement gives way to the prediction from the other levels, so
@@ -126,6 +135,8 @@ class FrameBudget:
         self._timed: dict[Level, float] = {}  # when each level was last timed
         self._now = 0.0
         self._visited: set[Level] = set()  # levels whose first frame (which compiles their programs) is past
+        self._recorded: Level | None = None  # the level of the last frame timed
+        self._tried = -math.inf  # when a level was last tried on its prediction alone
         self._previous: dict[str, Any] | None = None
         self._last_change = -math.inf
         self._started: float | None = None  # when the frame being timed began
@@ -182,9 +193,14 @@ class FrameBudget:
 
     def _record(self, level: Level, ms: float) -> None:
         """Fold a frame time into the level's estimate; a level's first frame is left out, since it also
-        compiles the level's programs and would keep the level out of reach for good."""
+        compiles the level's programs and would keep the level out of reach for good, and so is the first
+        frame after a change of level, which makes the targets of the new size and the tables that follow
+        the frame anew: a try of a level would measure that."""
+        switched, self._recorded = self._recorded is not None and level != self._recorded, level
         if level not in self._visited:
             self._visited.add(level)
+            return
+        if switched:
             return
         old = self._estimates.get(level)
         if old is None or self._now - self._timed[level] >= EXPIRY_S:
@@ -194,9 +210,20 @@ class FrameBudget:
         self._timed[level] = self._now
 
     def _fitting(self, ladder: tuple[Level, ...], target: float) -> Level:
-        """The finest level expected to fit ``target``; the coarsest when none is, or nothing was timed."""
+        """The finest level expected to fit FIT_SHARE of ``target``, or one not timed lately that its prediction
+        puts within TRY_FACTOR of that (a try, at most once in EXPIRY_S, kept while it fits); the coarsest when
+        none is, or nothing was timed."""
+        fit = FIT_SHARE * target
         for level in ladder:
             expected = self.estimate(level)
-            if expected is not None and expected <= target:
+            if expected is None:
+                continue
+            if expected <= fit:
+                return level
+            timed = level in self._estimates and self._now - self._timed[level] < EXPIRY_S
+            if level == self.level and not timed:
+                return level  # the try goes on until the level is timed
+            if not timed and expected <= TRY_FACTOR * fit and self._now - self._tried >= EXPIRY_S:
+                self._tried = self._now
                 return level
         return ladder[-1]

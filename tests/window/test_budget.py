@@ -48,7 +48,7 @@ def run(budget: FrameBudget, machine: SlowMachine, values: dict, frames: int, mo
     return out
 
 
-@pytest.mark.parametrize("target, finest", [(100.0, ("quarter", 4)), (130.0, ("quarter", 2))])
+@pytest.mark.parametrize("target, finest", [(100.0, ("quarter", 4)), (130.0, ("quarter", 4)), (160.0, ("quarter", 2))])
 def test_moving_drops_to_the_finest_level_that_holds_the_target(target, finest):
     machine = SlowMachine()
     budget = FrameBudget(clock=machine)
@@ -56,8 +56,10 @@ def test_moving_drops_to_the_finest_level_that_holds_the_target(target, finest):
     run(budget, machine, values, 3, move=False)  # still: full quality, timed
     moved = run(budget, machine, values, 20, move=True)
     # Past the first frames (each level's first frame also compiles), every frame holds the target, at
-    # the finest level that can. A budget that recorded the compiling first frames kept quarter/2 out of
-    # reach for good (quarter/4 at 130 ms); one that never lowered the scale took 1300 ms a frame.
+    # the finest level expected within FIT_SHARE (0.8) of it: quarter/2's 120 ms at 160 ms, not at 130
+    # (where a budget that filled the target whole took it, leaving no room for the frames' spread). A
+    # budget that recorded the compiling first frames kept quarter/2 out of reach for good (quarter/4 at
+    # 160 ms); one that never lowered the scale took 1300 ms a frame.
     settled = moved[6:]
     assert all(ms <= target for _, ms in settled)
     assert {(level.render_scale, level.divisor) for level, _ in settled} == {finest}
@@ -84,7 +86,7 @@ class LoadedMachine(SlowMachine):
 def test_a_level_timed_under_a_passing_load_is_tried_again():
     machine = LoadedMachine()
     budget = FrameBudget(clock=machine)
-    values = {**schema.defaults(), "target_frame_ms": 100.0}  # the machines' times suit 100 ms
+    values = {**schema.defaults(), "target_frame_ms": 120.0}  # quarter/2's 90 ms within FIT_SHARE of it
     run(budget, machine, values, 3, move=False)
     moved = run(budget, machine, values, 400, move=True)  # 16 s at 40 ms
     # quarter/2 timed at 290 ms (twice, EXPIRY_S apart), quarter/4 meanwhile; then quarter/2 again,
@@ -171,3 +173,64 @@ def test_a_frame_time_given_apart_from_the_clock_is_the_one_the_budget_judges():
             chosen.append(budget.plan(values, last_ms=None if i == 0 else given))
             now[0] += 0.05
         assert chosen[-1] == finest and budget.mode == "moving", (given, chosen[-1])
+
+
+class FixedCostMachine(SlowMachine):
+    """A machine whose coarse levels cost mostly what does not grow with the frame (the tables, the maps,
+    the window's own draw): quarter/2 1.3 times quarter/4, where the predictor's line through the full level
+    puts it at about 2.5 times."""
+
+    COST_MS = {("full", 1): 1300.0, ("half", 1): 450.0, ("quarter", 1): 250.0, ("quarter", 2): 26.0,
+               ("quarter", 4): 20.0}
+
+    def render(self, level) -> float:
+        ms = self.COST_MS[(level.render_scale, level.divisor)] + (0.0 if level in self.seen else COMPILE_MS)
+        self.seen.add(level)
+        self.now += ms / 1e3
+        return ms
+
+
+def test_a_finer_level_that_its_prediction_overrates_is_tried_and_kept_where_it_fits():
+    """Target 33 ms (fit 26.4): quarter/2 predicted at about 45 ms from full and quarter/4, within TRY_FACTOR
+    of the fit, is tried and measured at 26 ms, and the budget stays there. At 30 ms (fit 24) the try measures
+    over and the budget goes back to quarter/4 until EXPIRY_S has passed. Planted: no tries -> quarter/4
+    to the end at 33 ms."""
+    for target, finest in ((33.0, ("quarter", 2)), (30.0, ("quarter", 4))):
+        machine = FixedCostMachine()
+        budget = FrameBudget(clock=machine)
+        values = {**schema.defaults(), "target_frame_ms": target}
+        run(budget, machine, values, 3, move=False)
+        moved = run(budget, machine, values, 150, move=True)
+        levels_used = [(level.render_scale, level.divisor) for level, _ in moved[-40:]]
+        assert max(set(levels_used), key=levels_used.count) == finest, (target, levels_used)
+
+
+class SwitchingMachine(SlowMachine):
+    """A machine whose first frame after any change of level also pays for the switch (the targets of the
+    new size, the tables that follow the frame made anew): 100 ms more."""
+
+    def render(self, level) -> float:
+        switch = 100.0 if getattr(self, "last", None) not in (None, level) else 0.0
+        self.last = level
+        ms = super().render(level) + switch
+        self.now += switch / 1e3
+        return ms
+
+
+def test_the_frame_after_a_change_of_level_is_not_what_the_level_costs():
+    """At 160 ms, quarter/2 (120 ms) fits within FIT_SHARE; the first frame after each change of level pays
+    for the switch as well. Both levels visited (compiled) first, the target lowered to 100 ms (quarter/4),
+    then raised again: the budget leaves the switch's frame out of quarter/2's estimate and settles there.
+    Planted: that frame recorded -> quarter/2 timed at 220 ms and turned away for EXPIRY_S (quarter/4 for
+    the next 60 frames)."""
+    machine = SwitchingMachine()
+    budget = FrameBudget(clock=machine)
+    values = {**schema.defaults(), "target_frame_ms": 160.0}
+    run(budget, machine, values, 3, move=False)
+    run(budget, machine, values, 10, move=True)
+    values["target_frame_ms"] = 100.0
+    lowered = [(level.render_scale, level.divisor) for level, _ in run(budget, machine, values, 30, move=True)[5:]]
+    assert lowered.count(("quarter", 4)) >= 0.9 * len(lowered)
+    values["target_frame_ms"] = 160.0
+    raised = [(level.render_scale, level.divisor) for level, _ in run(budget, machine, values, 60, move=True)[2:]]
+    assert raised.count(("quarter", 2)) >= 0.9 * len(raised), raised
