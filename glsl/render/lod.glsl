@@ -1,19 +1,21 @@
 // Level of detail by distance: the noise levels and the light steps of a primary sample,
 // from its footprint.
 //
-//   footprint w = max(pixel angle * t, LOD_STEP_SHARE * dt)
+//   footprint w = pixel angle * t                          (the pixel's width at distance t)
 //   base level  = log2(w / base voxel),   detail level = log2(w / detail voxel)
 //   fade        = smoothstep(1/2, 1, w / detail cell)      (the detail's first octave)
 //   light steps = max(LOD_MIN_LIGHT_STEPS, round(light_steps / (1 + base level)))
 //
-// A sample stands for the pixel's width across the ray and for its step along it. With
-// the variable step size the far steps are many times wider than the pixel (3 % of the
-// distance against 0.3 % at fov 65 and 360 rows), and a jittered sample of noise whose
-// cells are smaller than its step aliases into grain that the four frames of the
-// temporal window cannot average away; pre-filtered levels (the volumes' mipmaps, read
-// one level per fetch with textureLod) remove those cells before they are sampled. The
-// fade erodes by the detail's mean where its cells are lost, so density is conserved on
-// average. Without LOD every sample reads level 0 at full detail.
+// A sample stands for the pixel's width across the ray: noise whose cells are smaller than
+// that aliases into grain that the four frames of the temporal window cannot average away;
+// pre-filtered levels (the volumes' mipmaps, read one level per fetch with textureLod)
+// remove those cells before they are sampled. The fade erodes by the detail's mean where
+// its cells are lost, so density is conserved on average. Without LOD every sample reads
+// level 0 at full detail. The step's length along the ray is not in the footprint: the
+// far steps are many times the pixel's width (3 % of the distance against 0.3 % at fov 65
+// and 360 rows), but a footprint of an eighth, a quarter or half of the step, tried, left the
+// stratocumulus speckle as it was (27.4 -> 27.4, 27.2, 27.2: scripts/speckle); long steps
+// into cloud are capped by their optical depth instead (render/march.glsl).
 //
 // Reference: three-clouds (texture level, detail fade and light steps by distance);
 // L. Williams, "Pyramidal Parametrics", SIGGRAPH 1983 (mipmaps).

@@ -35,7 +35,7 @@ PARAMS: tuple[Param, ...] = (
        "presets turn it on.", kind="define"),
     param("lod", "bool", True, "march",
        "Level of detail by distance: the noise is read from pre-filtered (mipmap) levels chosen from the sample's "
-       "footprint (the pixel's width and the step's length), the detail fades to its mean where its cells are smaller "
+       "footprint (the pixel's width), the detail fades to its mean where its cells are smaller "
        "than the footprint, and far samples take fewer light steps (off: full detail everywhere).", kind="define"),
     param("hillaire", "bool", True, "march", "Hillaire's energy-conserving step integration (off: the naive sum).", kind="define"),
     # The optimisation ladder (docs/technique.md section 4) and the unified temporal anti-aliasing (section 3.2).
