@@ -23,10 +23,10 @@ def render_size(values: Mapping[str, Any], size: tuple[int, int]) -> tuple[int, 
     return (-(-size[0] // scale), -(-size[1] // scale))
 
 
-#: The shadow maps' origins move in steps of this many of their texels: a camera moving across a map
-#: rebuilds both maps once a step rather than at every texel (an orbit in the window at 1280x720: in one
-#: frame of four, 14 ms of a 33 ms budget each time), and sits at most this many texels off the map's
-#: centre: 3 % of the near map's half-width, 6 % of the far one's at the defaults.
+#: The shadow maps' origins move in steps of this many of their texels: a camera moving across a map makes
+#: it anew once a step rather than at every texel (an orbit in the window at 1280x720 had made both maps
+#: anew in one frame of four, 14 ms of a 33 ms budget each time), and sits at most this many texels off the
+#: map's centre: 3 % of the near map's half-width, 12.5 % of the far one's at the defaults.
 SHADOW_ORIGIN_STEP_TEXELS = 4
 
 
