@@ -154,8 +154,8 @@ def default_passes() -> list[Pass]:
         # Or the path-traced truth of the same clouds (playground/render/path_tracer.py): in the resolve's place, or
         # beside it (render_mode split or difference: both branches in one frame, composed by present).
         *truth_passes(),
-        # What lies behind the clouds (the sky, the ground through the air) at the output's size, cached:
-        # a still view evaluates it once. Float32: the sun's disc overflows a half float.
+        # What lies behind the clouds (the sky, the ground through the air) at the output's size or a share of it
+        # (background_scale), cached: a still view evaluates it once. Float32: the sun's disc overflows a half float.
         BackgroundPass("background", "render/background.frag",
                        inputs={**shadow, **transmittance, "u_skyViewLut": "sky_view_lut",
                                "u_skyAmbientLut": "sky_ambient_lut", "u_aerialPerspectiveLut": "aerial_perspective_lut",

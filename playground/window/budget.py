@@ -41,7 +41,7 @@ LIGHT_VOLUME_MIN = 32
 #: Fewest density samples of a shadow-map ray at a coarse level.
 SHADOW_STEPS_MIN = 6
 #: The background's scale below the values' own level: at the coarsest (a quarter of the window) its pass took
-#: 7-9 ms of an 18 ms scene at the window's share of the output, 2 at half of it; a quarter, four times
+#: 7-9 ms of an 18 ms scene at the window's share of the output, 3.1 at half of it; a quarter, four times
 #: coarser than the frame, blurs the horizon across 16 window pixels.
 BACKGROUND_SCALE = "half"
 #: A level fits when its expected frame time is at most this share of the target: frame times spread about
