@@ -19,8 +19,11 @@
 //
 // With truth_forward_cone the phase's peak within the cone counts as no scattering (delta-M,
 // phase_sampling.glsl): its light stays in the sun's beam. A camera ray pointing within the cone of
-// the sun would then miss the peak's light scattered once toward it (the silver lining), so the
-// cone's own collisions along the camera ray take the sun's estimate with the cone's phase.
+// the sun would then miss the peak's light scattered once toward it (the silver lining), so camera
+// rays near the sun (within the cone, and within NEAR_SUN_DEG) take the sun's estimate with the exact
+// phase at every collision, real or null, up to their first event, at least NEAR_SUN_COLLISIONS a
+// chunk with cloud. Where in its pixel the camera ray starts is drawn by MIS from the box filter and
+// the phase's peak about the sun (pixel_sampling.glsl), and the sample weighs 1 / its pdf.
 //
 // Output 0: rgb += the path's in-scattered radiance (paths that scattered at least once), a += 1.
 // Output 1: r += 1 where the camera ray left the medium without scattering (its transmittance,
@@ -39,6 +42,7 @@
 #include "random.glsl"
 #include "medium.glsl"
 #include "phase_sampling.glsl"
+#include "pixel_sampling.glsl"
 
 uniform sampler2D u_previousSum;    // the sums so far (ignored at sample 0)
 uniform sampler2D u_previousExtra;
@@ -53,6 +57,9 @@ const float FAR = 1e6;
 // Russian roulette: a shadow ray's transmittance, a path's weight below these plays for its life.
 const float SHADOW_ROULETTE = 0.1;
 const float PATH_ROULETTE = 0.25;
+// Camera rays this near the sun [deg] score single scattering at every collision (see main).
+const float NEAR_SUN_DEG = 10.0;
+const float NEAR_SUN_COLLISIONS = 4.0;
 
 // A ray being delta-tracked: origin, direction, distance reached, end of the medium, end of the
 // current majorant chunk and sigma_t times its majorant.
@@ -72,11 +79,14 @@ Track newTrack(vec3 o, vec3 d, float maxDistance) {
 
 // One step of delta tracking: 1 for a tentative collision at the track's t, -1 when it has left
 // the medium, 0 when it only reached the end of a chunk.
-int trackStep(inout Track k, inout uint rng) {
+// With least > 0, a chunk that may hold cloud gets at least that many tentative collisions on average
+// (a higher majorant is still one: the rest are null collisions).
+int trackStep(inout Track k, inout uint rng, float least) {
     if (k.t >= k.chunk) {
         if (k.t >= k.end) return -1;
         k.chunk = min(k.t + u_truthChunk, k.end);
         k.mu = chunkMajorant(k.o + k.d * k.t, k.o + k.d * k.chunk);
+        if (k.mu > 0.0) k.mu = max(k.mu, least / (k.chunk - k.t));
     }
     float s = k.mu > 0.0 ? -log(1.0 - random01(rng)) / k.mu : FAR;
     if (k.t + s >= k.chunk) {
@@ -106,8 +116,9 @@ float roulette(float w, float threshold, inout uint rng) {
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
     uint rng = randomSeed(pixel, u_truthSample + 7919 * u_truthSeed);
-    vec2 uv = (vec2(pixel) + vec2(random01(rng), random01(rng))) / u_resolution;  // a box filter over the pixel
     vec3 sunDir = sunDirection();
+    float weight;  // 1 / the pdf of the sample's point in the pixel (pixel_sampling.glsl)
+    vec2 uv = samplePixel(pixel, u_truthSample, u_truthSeed, sunDir, rng, weight);
     // Without the forward peak (phase_sampling.glsl), the light it scatters counts as unscattered.
     float sigmaT = u_sigmaS * (1.0 - u_truthForwardShare) + u_sigmaA;
     float albedo = sigmaT > 0.0 ? u_sigmaS * (1.0 - u_truthForwardShare) / sigmaT : 0.0;
@@ -125,9 +136,14 @@ void main() {
 #endif
     Track path = newTrack(u_cameraPosition, cameraRay(uv), reach);
     Sunlight light = raySunlight(u_cameraPosition + path.d * max(path.t, 0.0), sunDir);
+    float cosSun = dot(path.d, sunDir);  // the camera ray's scattering cosine toward the sun
+    // Within NEAR_SUN_DEG of the sun, and always within the forward cone (whose phase the truncated
+    // scattering leaves out), the camera ray scores single scattering at each of its collisions.
+    bool nearSun = cosSun > min(u_truthForwardCos, cos(radians(NEAR_SUN_DEG)));
     Track shadow = path;
     bool shadowing = false;  // a shadow ray toward the sun is being tracked
-    bool coneShadow = false; // ... from a collision of the camera ray within the cone (see below)
+    bool scatterAfter = false; // ... and the path scatters where it started (else the camera ray goes on)
+    float score = 0.0;       // what the shadow ray's transmittance is worth there
     bool last = false;       // the path scattered its last allowed time: it only attenuates now
     float sunT = 0.0;        // the shadow ray's transmittance so far
     float beta = 1.0;        // the path's weight
@@ -135,24 +151,19 @@ void main() {
     vec3 radiance = vec3(0.0);
     float primaryT = 0.0;
     bool forwardScattered = false;  // the camera ray met the forward peak before any other event
-    bool done = false;
+    bool done = weight == 0.0;  // the peak's draw for another pixel: this sample is 0
     for (int i = 0; i < u_truthMaxIterations && !done; ++i) {
         if (shadowing) {
             // Ratio tracking toward the sun.
-            int r = trackStep(shadow, rng);
+            int r = trackStep(shadow, rng, 0.0);
             if (r == 1)
                 sunT = roulette(sunT * max(1.0 - sigmaT * truthDensity(shadow.o + shadow.d * shadow.t) / shadow.mu, 0.0),
                                 SHADOW_ROULETTE, rng);
             if (r != -1 && sunT > 0.0) continue;
             vec3 p = shadow.o;
             shadowing = false;
-            if (coneShadow) {
-                // The sun's light scattered once by the peak into the camera; the camera ray goes on.
-                radiance += beta * sunT * conePhase(dot(path.d, sunDir)) * sunlightAt(light, layerFraction(p));
-                coneShadow = false;
-                continue;
-            }
-            radiance += beta * sunT * scatteringPhase(dot(path.d, sunDir)) * sunlightAt(light, layerFraction(p));
+            radiance += score * sunT * sunlightAt(light, layerFraction(p));
+            if (!scatterAfter) continue;  // a collision of the camera ray that was not its event: it goes on
             // The path's next direction from the phase function.
             float w;
             vec3 d = samplePhase(path.d, rng, w);
@@ -162,7 +173,9 @@ void main() {
             done = beta <= 0.0;
             continue;
         }
-        int r = trackStep(path, rng);
+        // A camera ray near the sun collides at least NEAR_SUN_COLLISIONS times a chunk with cloud: each
+        // collision a sample of its single scattering, in thin cloud too.
+        int r = trackStep(path, rng, events == 0 && nearSun ? NEAR_SUN_COLLISIONS : 0.0);
         if (r == -1) {
             // A camera ray that scattered only within the forward cone carries the sky from (almost)
             // straight behind as in-scattered light, not as transmittance: with the exact phase
@@ -178,28 +191,42 @@ void main() {
             if (last) {
                 beta *= max(1.0 - ratio, 0.0);  // past the last scattering allowed: ratio tracking to the sky
                 done = beta <= 0.0;
-            } else if (u >= ratio) {
-                bool cone = events == 0 && u < ratio + sigmaForward * rho / path.mu;
-                forwardScattered = forwardScattered || cone;
-                // A camera ray within the cone of the sun sees the peak's single scattering of it, which
-                // the truncated phase leaves out: the sun's estimate at the cone's own collisions (drawn
-                // at sigma_s f rho) with the cone's phase p [cos > cos_c] / f. Elsewhere that is 0.
-                if (cone && dot(path.d, sunDir) > u_truthForwardCos) {
-                    shadow = newTrack(p, sunDir, FAR);
-                    sunT = SUN_LIGHT * sunAboveHorizon(p, sunDir);
-                    shadowing = coneShadow = true;
+            } else if (events == 0 && nearSun) {
+                // A camera ray near the sun: single scattering at every collision, real or null, that
+                // delta tracking reaches (before and at its first event). Tentative collision i is reached
+                // with probability prod_{j<i} (1 - ratio_j), the transmittance's ratio-tracking estimate,
+                // so the sum of sigma_s rho p(v.l) T_sun / mu over them is an unbiased estimate of the
+                // single-scattering integral, with the exact phase (cone and rest: (1 - f) p~ + f p_cone
+                // = p). There the phase's peak makes that light the brightest of the view, and a ray that
+                // crosses thin cloud no longer scores it only where it happens to collide.
+                bool real = u < ratio;
+                forwardScattered = forwardScattered || (!real && u < ratio + sigmaForward * rho / path.mu);
+                if (real) {
+                    events += 1;
+                    beta *= albedo;
                 }
-            } else {
+                score = SUN_LIGHT * u_sigmaS * rho * cloudPhase(cosSun, 1.0) / path.mu;
+                scatterAfter = real;
+                if (score > 0.0 || real) {
+                    shadow = newTrack(p, sunDir, score > 0.0 ? FAR : 0.0);  // none: straight on to the event
+                    sunT = SUN_LIGHT * sunAboveHorizon(p, sunDir);
+                    shadowing = true;
+                }
+            } else if (u < ratio) {
                 events += 1;
                 beta *= albedo;
                 shadow = newTrack(p, sunDir, FAR);
                 sunT = SUN_LIGHT * sunAboveHorizon(p, sunDir);
+                score = beta * scatteringPhase(dot(path.d, sunDir));
+                scatterAfter = true;
                 shadowing = true;
+            } else if (events == 0) {
+                forwardScattered = forwardScattered || u < ratio + sigmaForward * rho / path.mu;
             }
         }
     }
     vec4 sum = u_truthSample > 0 ? texelFetch(u_previousSum, pixel, 0) : vec4(0.0);
     vec4 extra = u_truthSample > 0 ? texelFetch(u_previousExtra, pixel, 0) : vec4(0.0);
-    o_sum = sum + vec4(radiance, 1.0);
-    o_extra = extra + vec4(primaryT, done ? 0.0 : 1.0, 0.0, 0.0);
+    o_sum = sum + vec4(radiance * weight, 1.0);
+    o_extra = extra + vec4(primaryT * weight, done ? 0.0 : 1.0, 0.0, 0.0);
 }

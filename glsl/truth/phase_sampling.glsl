@@ -80,11 +80,6 @@ float scatteringPhase(float cosTheta) {
     return cosTheta > u_truthForwardCos ? 0.0 : cloudPhase(cosTheta, 1.0) / (1.0 - u_truthForwardShare);
 }
 
-// The phase within the cone, normalised: p [cos > cos_c] / f (0 with no cone).
-float conePhase(float cosTheta) {
-    return cosTheta > u_truthForwardCos ? cloudPhase(cosTheta, 1.0) / u_truthForwardShare : 0.0;
-}
-
 // A new direction for a path going along d, drawn from cloudPhase itself; w becomes 1 (but for
 // Draine's fallback, see sampleDraineCos).
 vec3 samplePhaseOnce(vec3 d, inout uint rng, out float w) {

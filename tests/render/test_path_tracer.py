@@ -263,3 +263,50 @@ def test_forward_cone_keeps_a_conservative_slab_under_a_uniform_sky_exact(tracer
     # nearest wrong code, as the tracer first did) 0.614 and 1.695.
     assert got[..., 0].mean() == pytest.approx(want.mean(), rel=0.03)
     assert got[..., 3].mean() == pytest.approx(t_exact.mean(), rel=0.03)
+
+
+def sun_pixels_through_thin_slab(tracer, spp, seed=0):
+    """The single scattering of a thin J&dE slab seen from below toward the sun, 16x16 pixels of 0.6 deg
+    (the phase's peak, 0.7 deg wide, within one or two of them): the traced image, the pixels' integral of
+    L1 on 32 x 32 rays a pixel, and each pixel's angle to the sun."""
+    values = slab_values(sigma_s=0.001, sigma_a=0.001, phase_function="jendersie-deon", droplet_diameter=10.0,
+                         truth_max_scattering=1, fov=10.0)
+    l = sun_direction(values)
+    camera = np.array([0.0, -1500.0, 0.0])
+    # The sun off the pixels' corners: a quarter pixel right and up of the view's centre.
+    target = camera + 1000.0 * l + np.array([30.0, 20.0, 0.0])
+    values = {**values, "camera_position": tuple(camera), "camera_target": tuple(target)}
+    thickness, size = 10.0, (16, 16)
+    truth = tracer.pass_named("truth")
+    truth.seed = seed
+    try:
+        got = trace_slab(tracer, values, thickness, size=size, spp=spp)[..., 0]
+    finally:
+        truth.seed = 0
+    # L1 = E w p(theta) / mu_v exp(-tau / mu_v) (1 - exp(-a tau)) / a, a = 1 / mu_s - 1 / mu_v: the light
+    # scattered at optical depth x below the top, exp(-x / mu_s) of the sun's, leaves by the bottom
+    # through exp(-(tau - x) / mu_v).
+    d = view_directions(values, (32 * size[0], 32 * size[1]))
+    tau, mu_v = 0.002 * thickness, d[..., 1]
+    a = 1 / l[1] - 1 / mu_v
+    depth = np.where(np.abs(a * tau) > 1e-9, -np.expm1(-a * tau) / np.where(a == 0, 1, a), tau)
+    want = E_SUN * 0.5 * np.vectorize(jendersie_deon(10.0))(d @ l) / mu_v * np.exp(-tau / mu_v) * depth
+    want = want.reshape(size[1], 32, size[0], 32).mean(axis=(1, 3))
+    return got, want, np.degrees(np.arccos(np.clip(view_directions(values, size) @ l, -1, 1)))
+
+
+def test_sun_pixels_through_a_thin_slab_by_the_phase_peak(tracer):
+    """The pixels around the sun, where the peak's light changes a hundredfold within a pixel: each
+    within 2 deg of the sun against its integral over the pixel (the camera ray's point drawn by MIS
+    from the box filter and the peak, truth/pixel_sampling.glsl; single scattering at each collision
+    of a camera ray near the sun, truth/path_trace.frag)."""
+    got, want, angle = sun_pixels_through_thin_slab(tracer, spp=128)
+    core = angle < 2.0
+    assert core.sum() >= 9
+    rel = np.abs(got[core] - want[core]) / want[core]
+    # Measured at 128 paths a pixel, seeds 0 .. 3: the 34 pixels' sum 1.0004, 0.9953, 1.0065, 0.9854 of the
+    # integral, the worst pixel 20, 22, 34 and 17 % off (the pixels 2 .. 5 deg out 1.0012 .. 0.9998). With the
+    # box filter alone and a collision's estimate only at real collisions (the tracer before): 1.32, 1.10,
+    # 1.00, 1.16, the worst pixel 100 .. 183 % off; with the draws' weight left out (1, not 1 / pdf): 0.55.
+    assert got[core].sum() / want[core].sum() == pytest.approx(1.0, abs=0.03)
+    assert rel.max() < 0.5

@@ -13,7 +13,7 @@ from playground.render.path_tracer import Fixture
 from helpers import truth_scenes as S
 from helpers.render import fast_values
 
-SPP = 256
+SPP = 1024
 
 
 @pytest.fixture(scope="module")
@@ -43,10 +43,11 @@ def test_tracer_matches_mitsuba_on_block_means(tracer, name):
     want = block_means(luminance(reference), 8)
     lit = want > 0.05 * want.max()
     rel = np.abs(got[lit] - want[lit]) / want[lit]
-    # Measured (Mitsuba at 2048 spp), with the default 8 deg forward cone: the lit blocks' sum at
-    # 0.9988 (ball), 0.9867 (blocks), 1.0002 (cube) of Mitsuba's; the worst single block 4.3 %, 13 % and
-    # 7.2 % off (noise of 16 k paths per block and the voxels' placement). With the exact phase (cone 0):
-    # 0.9995, 0.983, 1.0065, the worst blocks 2.7 %, 12 %, 4.4 %. Without the albedo at each collision (the nearest wrong
-    # code) the sums are 1.150, 1.113 and 1.144.
+    # Measured (Mitsuba at 2048 spp, this tracer at 1024, seeds 0 .. 2), with the default 8 deg forward cone:
+    # the lit blocks' sum at 1.0101, 0.9937, 1.0154 (ball), 0.9939, 0.9995, 0.9952 (blocks), 1.0050, 1.0001,
+    # 1.0016 (cube) of Mitsuba's; at 256 paths the ball's seeds spread from 0.971 to 1.005. Earlier, at
+    # 256 paths: the worst single block 4.3 %, 13 % and 7.2 % off (noise of 16 k paths per block and the
+    # voxels' placement); with the exact phase (cone 0) the sums 0.9995, 0.983, 1.0065. Without the albedo
+    # at each collision (the nearest wrong code) the sums are 1.150, 1.113 and 1.144.
     assert got[lit].sum() / want[lit].sum() == pytest.approx(1.0, abs=0.02)
     assert rel.max() < 0.2
