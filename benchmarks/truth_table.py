@@ -59,7 +59,8 @@ def main() -> int:
                 return done.returncode
             seconds = time.perf_counter() - start
             table = {r["term"]: {"rmse": round(100 * r["rmse"], 1), "bias": round(100 * r["bias"], 1),
-                                 "worst_block": round(100 * r["worst_block"], 1), "noise": round(100 * r["noise"], 1)}
+                                 "worst_block": round(100 * r["worst_block"], 1), "noise": round(100 * r["noise"], 1),
+                                 "pixel_noise": round(100 * r["pixel_noise"], 1)}
                      for r in json.loads(out.read_text())}
             rows.append({"preset": name, "spp": int(args.spp), **{t: table[t] for t in TERMS}, "seconds": round(seconds)})
             print(f"{name}: final {table['final']['rmse']} % ({seconds:.0f} s)", file=sys.stderr)
@@ -67,7 +68,8 @@ def main() -> int:
     load = Path("/proc/loadavg").read_text().split()[0] if Path("/proc/loadavg").exists() else "?"
     result = {
         "what": f"Relative RMSE and bias of {args.size} block means of luminance against the truth at {args.spp} spp, "
-                "the real-time side marched to convergence (playground compare); noise: the truth's own.",
+                "the real-time side marched to convergence (playground compare); noise: the truth's own, over the blocks "
+                "and (pixel_noise) over the pixels with cloud.",
         "command": " ".join(["python3 benchmarks/truth_table.py", *sys.argv[1:]]),
         "machine": machine(), "load_average": load, "commit": commit, "date": time.strftime("%Y-%m-%d"),
         "terms": list(TERMS), "presets": rows,

@@ -22,8 +22,8 @@
 // the sun would then miss the peak's light scattered once toward it (the silver lining), so camera
 // rays near the sun (within the cone, and within NEAR_SUN_DEG) take the sun's estimate with the exact
 // phase at every collision, real or null, up to their first event, at least NEAR_SUN_COLLISIONS a
-// chunk with cloud. Where in its pixel the camera ray starts is drawn by MIS from the box filter and
-// the phase's peak about the sun (pixel_sampling.glsl), and the sample weighs 1 / its pdf.
+// chunk with cloud. The camera ray's point in its pixel is stratified over the samples
+// (pixel_sampling.glsl).
 //
 // Output 0: rgb += the path's in-scattered radiance (paths that scattered at least once), a += 1.
 // Output 1: r += 1 where the camera ray left the medium without scattering (its transmittance,
@@ -117,8 +117,7 @@ void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
     uint rng = randomSeed(pixel, u_truthSample + 7919 * u_truthSeed);
     vec3 sunDir = sunDirection();
-    float weight;  // 1 / the pdf of the sample's point in the pixel (pixel_sampling.glsl)
-    vec2 uv = samplePixel(pixel, u_truthSample, u_truthSeed, sunDir, rng, weight);
+    vec2 uv = samplePixel(pixel, u_truthSample, u_truthSeed);  // a box filter over the pixel, stratified
     // Without the forward peak (phase_sampling.glsl), the light it scatters counts as unscattered.
     float sigmaT = u_sigmaS * (1.0 - u_truthForwardShare) + u_sigmaA;
     float albedo = sigmaT > 0.0 ? u_sigmaS * (1.0 - u_truthForwardShare) / sigmaT : 0.0;
@@ -151,7 +150,7 @@ void main() {
     vec3 radiance = vec3(0.0);
     float primaryT = 0.0;
     bool forwardScattered = false;  // the camera ray met the forward peak before any other event
-    bool done = weight == 0.0;  // the peak's draw for another pixel: this sample is 0
+    bool done = false;
     for (int i = 0; i < u_truthMaxIterations && !done; ++i) {
         if (shadowing) {
             // Ratio tracking toward the sun.
@@ -227,6 +226,6 @@ void main() {
     }
     vec4 sum = u_truthSample > 0 ? texelFetch(u_previousSum, pixel, 0) : vec4(0.0);
     vec4 extra = u_truthSample > 0 ? texelFetch(u_previousExtra, pixel, 0) : vec4(0.0);
-    o_sum = sum + vec4(radiance * weight, 1.0);
-    o_extra = extra + vec4(primaryT * weight, done ? 0.0 : 1.0, 0.0, 0.0);
+    o_sum = sum + vec4(radiance, 1.0);
+    o_extra = extra + vec4(primaryT, done ? 0.0 : 1.0, 0.0, 0.0);
 }

@@ -297,16 +297,17 @@ def sun_pixels_through_thin_slab(tracer, spp, seed=0):
 
 def test_sun_pixels_through_a_thin_slab_by_the_phase_peak(tracer):
     """The pixels around the sun, where the peak's light changes a hundredfold within a pixel: each
-    within 2 deg of the sun against its integral over the pixel (the camera ray's point drawn by MIS
-    from the box filter and the peak, truth/pixel_sampling.glsl; single scattering at each collision
-    of a camera ray near the sun, truth/path_trace.frag)."""
+    within 2 deg of the sun against its integral over the pixel (single scattering at each collision of
+    a camera ray near the sun, truth/path_trace.frag; the pixel's points stratified,
+    truth/pixel_sampling.glsl)."""
     got, want, angle = sun_pixels_through_thin_slab(tracer, spp=128)
     core = angle < 2.0
     assert core.sum() >= 9
     rel = np.abs(got[core] - want[core]) / want[core]
-    # Measured at 128 paths a pixel, seeds 0 .. 3: the 34 pixels' sum 1.0004, 0.9953, 1.0065, 0.9854 of the
-    # integral, the worst pixel 20, 22, 34 and 17 % off (the pixels 2 .. 5 deg out 1.0012 .. 0.9998). With the
-    # box filter alone and a collision's estimate only at real collisions (the tracer before): 1.32, 1.10,
-    # 1.00, 1.16, the worst pixel 100 .. 183 % off; with the draws' weight left out (1, not 1 / pdf): 0.55.
+    # Measured at 128 paths a pixel, seeds 0 .. 3: the 34 pixels' sum 0.9835, 0.9857, 0.9849, 0.9868 of the
+    # integral (at 512 paths 0.9851, 0.9915), the worst pixel 10, 17, 11 and 12 % off; the pixels 2 .. 5 deg
+    # out 1.0012 .. 0.9998. With single scattering scored at the real collisions alone (NEAR_SUN_DEG 0, or
+    # no least number of collisions a chunk: the same in this slab): 0.991, 0.925, 0.896, 1.055, the worst
+    # pixel 100 .. 150 % off (the tracer before: 1.32, 1.10, 1.00, 1.16, 100 .. 183 %).
     assert got[core].sum() / want[core].sum() == pytest.approx(1.0, abs=0.03)
     assert rel.max() < 0.5
