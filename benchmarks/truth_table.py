@@ -69,7 +69,7 @@ def main() -> int:
     result = {
         "what": f"Relative RMSE and bias of {args.size} block means of luminance against the truth at {args.spp} spp, "
                 "the real-time side marched to convergence (playground compare); noise: the truth's own, over the blocks "
-                "and (pixel_noise) over the pixels with cloud.",
+                "and per pixel over the pixels with cloud.",
         "command": " ".join(["python3 benchmarks/truth_table.py", *sys.argv[1:]]),
         "machine": machine(), "load_average": load, "commit": commit, "date": time.strftime("%Y-%m-%d"),
         "terms": list(TERMS), "presets": rows,
