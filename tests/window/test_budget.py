@@ -148,6 +148,9 @@ def test_levels_never_finer_than_the_values_and_shrink_the_shadow_map_like_the_t
         {**values, "background_scale": "quarter"})} == {"quarter"}
     assert ladder[1].apply(values)["shadow_map_size"] == 128
     assert ladder[-1].apply(values)["shadow_map_size"] == 64
+    # the far map alike (a moving sun makes it anew every frame), never below SHADOW_MAP_MIN
+    assert [lv.apply({**values, "far_shadow_map_size": 64})["far_shadow_map_size"] for lv in ladder] == [64, 32, 16, 16, 16]
+    assert ladder[-1].apply({**values, "far_shadow_map_size": 8})["far_shadow_map_size"] == 8
     # and its rays' samples alike, never below SHADOW_STEPS_MIN
     assert [lv.apply(values)["shadow_steps"] for lv in ladder] == [24, 12, 6, 6, 6]
     assert ladder[-1].apply({**values, "shadow_steps": 8})["shadow_steps"] == 6
