@@ -7,6 +7,7 @@ from __future__ import annotations
 import importlib
 import importlib.machinery
 import importlib.util
+import json
 import re
 from pathlib import Path
 
@@ -57,12 +58,16 @@ def test_a_changed_result_makes_the_tables_stale(tmp_path, monkeypatch):
     for path in (ROOT / "benchmarks" / "results").glob("*.json"):
         text = path.read_text()
         if path.stem == "ladder":
-            text = text.replace('"ms": 76.8', '"ms": 76.9', 1)
+            ladder = json.loads(text)
+            rung = next(r for r in ladder["rungs"] if r["rung"] == "light-volume")
+            moved = round(rung["ms"] + 0.1, 1)
+            rung["ms"] = moved
+            text = json.dumps(ladder)
         (results / path.name).write_text(text)
     monkeypatch.setattr(update, "RESULTS", results)
     readme = (ROOT / "README.md").read_text()
     changed = update.readme_text(readme)
-    assert changed != readme and "| light-volume | 160 m | 76.9 |" in changed
+    assert changed != readme and f"| light-volume | 160 m | {moved:.1f} |" in changed
 
 
 CITING = ("playground", "glsl", "tests", "scripts", "benchmarks", "docs", "presets", "tours", "examples")
