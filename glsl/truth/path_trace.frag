@@ -113,6 +113,17 @@ float roulette(float w, float threshold, inout uint rng) {
     return random01(rng) * threshold < w ? threshold : 0.0;
 }
 
+// The path scatters at p: its next direction from the phase function, its weight times the draw's and
+// played for by Russian roulette; ``last`` when that was its last allowed event. True when it ends.
+bool scatter(vec3 p, bool lastEvent, inout Track path, inout float beta, out bool last, inout uint rng) {
+    float w;
+    vec3 d = samplePhase(path.d, rng, w);
+    beta = roulette(beta * w, PATH_ROULETTE, rng);
+    last = lastEvent;
+    path = newTrack(p, d, FAR);
+    return beta <= 0.0;
+}
+
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
     uint rng = randomSeed(pixel, u_truthSample + 7919 * u_truthSeed);
@@ -162,14 +173,8 @@ void main() {
             vec3 p = shadow.o;
             shadowing = false;
             radiance += score * sunT * sunlightAt(light, layerFraction(p));
-            if (!scatterAfter) continue;  // a collision of the camera ray that was not its event: it goes on
-            // The path's next direction from the phase function.
-            float w;
-            vec3 d = samplePhase(path.d, rng, w);
-            beta = roulette(beta * w, PATH_ROULETTE, rng);
-            last = events >= maxEvents;
-            path = newTrack(p, d, FAR);
-            done = beta <= 0.0;
+            // A collision of the camera ray that was not its event: the camera ray goes on.
+            if (scatterAfter) done = scatter(p, events >= maxEvents, path, beta, last, rng);
             continue;
         }
         // A camera ray near the sun collides at least NEAR_SUN_COLLISIONS times a chunk with cloud: each
@@ -206,10 +211,12 @@ void main() {
                 }
                 score = SUN_LIGHT * u_sigmaS * rho * cloudPhase(cosSun, 1.0) / path.mu;
                 scatterAfter = real;
-                if (score > 0.0 || real) {
-                    shadow = newTrack(p, sunDir, score > 0.0 ? FAR : 0.0);  // none: straight on to the event
+                if (score > 0.0) {
+                    shadow = newTrack(p, sunDir, FAR);
                     sunT = SUN_LIGHT * sunAboveHorizon(p, sunDir);
                     shadowing = true;
+                } else if (real) {
+                    done = scatter(p, events >= maxEvents, path, beta, last, rng);  // nothing to score here
                 }
             } else if (u < ratio) {
                 events += 1;

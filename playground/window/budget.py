@@ -76,13 +76,12 @@ class Level:
 
     def apply(self, values: Mapping[str, Any]) -> dict[str, Any]:
         """The values this level renders: the scales replaced, the shadow maps' sides, their rays' samples and
-        the light volume's side divided like the tables' (they follow the camera, so a moving view makes them
+        the light volume's side divided like the tables'. They follow the camera, so a moving view makes them
         anew once it has moved a step of their origins, and a moving sun every frame: a map of a quarter of the
         texels, with all its rays' samples, took 10-15 ms of a 33 ms frame in the window at 1280x720; the far
         map's 64 texels a side took 2.7 ms of a 27.5 ms frame of a sun sweep at half the window, which took 25.0
-        with 16). Divided
-        by the frame's share of the window as well, the near map and the light volume cost 1.2 dB of a sun
-        sweep's frames at half the window (32.48 -> 31.30)."""
+        with 16. Divided by the frame's share of the window as well, the near map and the light volume cost
+        1.2 dB of a sun sweep's frames at half the window (32.48 -> 31.30)."""
         shrink = RENDER_SCALES[self.table_scale] // RENDER_SCALES[values["table_scale"]]
         side = lambda name, least: min(max(least, values[name] // shrink), values[name])  # noqa: E731
         return {**values, "render_scale": self.render_scale, "table_scale": self.table_scale,
