@@ -13,6 +13,7 @@
 ``playground compare``       the real-time image against the path-traced truth, term by term
 ``playground fit``           the octaves' a, b, c fitted to the truth; writes a preset
 ``playground truth-set``     the truth of scenes drawn from a distribution, on a Dask cluster (playground/truth/truth_set.py)
+``playground train-ms``      the table of ms_model = table fitted to a truth set (playground/truth/train_ms.py)
 ``playground presets``       the presets, one line each
 ``playground params``        every parameter of the schema
 ``playground shader --expand FILE``  the source the driver compiles for a shader: includes, params.glsl, defines
@@ -176,6 +177,14 @@ def build_parser() -> argparse.ArgumentParser:
     tset.add_argument("--serial", action="store_true", help="trace in this process, without Dask")
     tset.add_argument("--backend", default="egl", help="headless OpenGL backend: egl (default) or osmesa")
 
+    train = sub.add_parser("train-ms", help="fit the table of ms_model = table to a truth set's training scenes")
+    train.add_argument("--set", required=True, metavar="DIR", help="the truth set's folder (playground truth-set --out)")
+    train.add_argument("--out", metavar="FILE", help="the table written (the model's own: glsl/lighting/ms_table.json)")
+    train.add_argument("--judge", action="store_true", help="fit nothing: render the shader library's own table on "
+                       "every scene of the set and give its errors")
+    train.add_argument("--json", metavar="FILE", help="also write the figures, scene by scene")
+    train.add_argument("--backend", default="egl", help="headless OpenGL backend: egl (default) or osmesa")
+
     sub.add_parser("presets", help="list the presets")
     params = sub.add_parser("params", help="list every parameter")
     params.add_argument("--markdown", action="store_true", help="as a Markdown table")
@@ -305,6 +314,12 @@ def cmd_truth_set(args) -> int:
     from .truth.truth_set import run_truth_set
 
     return run_truth_set(args)
+
+
+def cmd_train_ms(args) -> int:
+    from .truth.train_ms import run_train_ms
+
+    return run_train_ms(args)
 
 
 def cmd_bench(args) -> int:

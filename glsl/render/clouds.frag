@@ -97,8 +97,9 @@ float rayPhases[MAX_SCATTERING_OCTAVES];
 Ambient rayLight;
 
 // The octaves that the sun's source sums at a sample: all of them, or with ms_model = slab or
-// escape single scattering alone (the octaves i >= 1 are gathered apart, in rayOctaves or rayOrders).
-#if MS_MODEL == MS_MODEL_SLAB || MS_MODEL == MS_MODEL_ESCAPE
+// escape single scattering alone (the octaves i >= 1 are gathered apart, in rayOctaves or rayOrders),
+// and with ms_model = table single scattering alone (the table's light is added in sampleLight).
+#if MS_MODEL == MS_MODEL_SLAB || MS_MODEL == MS_MODEL_ESCAPE || MS_MODEL == MS_MODEL_TABLE
   #define SOURCE_OCTAVES 1
 #else
   #define SOURCE_OCTAVES MS_OCTAVES
@@ -114,8 +115,8 @@ vec3 inScatteredSource(vec3 p, float rho, float tauSun, float cosTheta, vec3 sun
     return vec3(sigmaT * rho * beerLambert(tauSun));  // sunlight reaching what is seen
 #elif VIEW == VIEW_SINGLE
     return u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 0, 1, abc.x), rho);
-#elif VIEW == VIEW_MULTIPLE && (MS_MODEL == MS_MODEL_SLAB || MS_MODEL == MS_MODEL_ESCAPE)
-    return vec3(0.0);  // all in rayOctaves or rayOrders
+#elif VIEW == VIEW_MULTIPLE && (MS_MODEL == MS_MODEL_SLAB || MS_MODEL == MS_MODEL_ESCAPE || MS_MODEL == MS_MODEL_TABLE)
+    return vec3(0.0);  // all in rayOctaves or rayOrders, or the table's (sampleLight)
 #elif VIEW == VIEW_MULTIPLE
     return u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 1, MS_OCTAVES, abc.x), rho);
 #elif VIEW == VIEW_AMBIENT
@@ -148,17 +149,42 @@ vec3 rayOrders[MAX_SCATTERING_OCTAVES] = vec3[MAX_SCATTERING_OCTAVES](vec3(0.0),
                                                                       vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0));
 #endif
 
+#if MS_MODEL == MS_MODEL_TABLE && (VIEW == VIEW_FINAL || VIEW == VIEW_MULTIPLE || VIEW == VIEW_CLOUD_LIGHT)
+  #define TABLE_ORDERS 1
+#else
+  #define TABLE_ORDERS 0
+#endif
+#if TABLE_ORDERS && MS_TABLE_BASIS
+uniform vec3 u_luminanceWeights;
+#endif
+#if TABLE_ORDERS
+MsTableSlices raySlices;  // the ray's layers of the table (set once in main)
+#endif
+
 // The light a sample in-scatters toward the camera, times `weight`: the transmittance to the start of
 // its step times the step's share of its source (lighting/integration.glsl's stepShare). With
-// ms_model = slab its octaves go into rayOctaves, with escape into rayOrders, weighted alike.
+// ms_model = slab its octaves go into rayOctaves, with escape into rayOrders, weighted alike; with
+// table the table's higher orders at the sample's optical depths toward the sun and past it on the
+// sun's line join its light.
 vec3 sampleLight(vec3 p, float rho, float tauSun, float cosTheta, vec3 sun, vec3 abc, float weight) {
+#if TABLE_ORDERS
+    vec2 line = cloudShadowDepths(rayLight.shadows, p);  // toward the sun from p, and the whole line's
+    vec3 m = msTable(raySlices, tauSun, max(line.y - line.x, 0.0));
+  #if MS_TABLE_BASIS
+    vec3 table = weight * u_sigmaS * rho * dot(sun, u_luminanceWeights) * m;
+  #else
+    vec3 table = weight * u_sigmaS * rho * sun * m.r;
+  #endif
+#else
+    vec3 table = vec3(0.0);
+#endif
 #if SLAB_OCTAVES
     rayOctaves += weight * u_sigmaS * rho * sun * powdered(scatteringOctavesFromPhases(rayPhases, tauSun, 1, MS_OCTAVES, abc.x), rho);
 #endif
 #if ESCAPE_OCTAVES
     gatherOctaves(rayOrders, rayPhases, tauSun, MS_OCTAVES, abc.x, weight * u_sigmaS * rho * sun * powdered(1.0, rho));
 #endif
-    return weight * inScatteredSource(p, rho, tauSun, cosTheta, sun, abc);
+    return table + weight * inScatteredSource(p, rho, tauSun, cosTheta, sun, abc);
 }
 
 // A step of extinction sigma and length dt at distance ts, whose sample's light is not yet found: the
@@ -262,6 +288,14 @@ void main() {
     float sigmaT = u_sigmaS + u_sigmaA;
     vec3 abc = vec3(u_msA, u_msB, u_msC);
     octavePhases(cosTheta, MS_OCTAVES, abc, rayPhases);  // the phase is the same along the ray
+#if MS_MODEL == MS_MODEL_TABLE
+    // The table carries all the sunlight scattered more than once, the diffuse light deep in a deck among
+    // it (it is fitted without lighting/ambient.glsl's diffuse sunlight, which reads sunTop alone).
+    rayLight.sunTop = vec3(0.0);
+#endif
+#if TABLE_ORDERS
+    raySlices = msTableSlices(sunDir.y, u_coverage);
+#endif
     float along = segmentFraction(noise.z);  // where inside each step this frame samples
 
     vec4 state = vec4(0.0, 0.0, 0.0, 1.0);  // (in-scattered radiance, transmittance)

@@ -17,6 +17,8 @@ from ..schema import CLOUD_CELL, MAX_TAA_FRAMES
 from .frame import Frame, FrameHost
 from .light_volume import light_volume_defines
 from .majorant import SKIP_MAJORANT
+from .ms_table import table_defines
+from .path_tracer import LUMINANCE
 from .upscale import upscale_defines, upscaling
 
 #: The views in which the clouds pass writes, for a ray that meets no layer, (0, 0, 0, 1) and the depth
@@ -27,12 +29,20 @@ GROUND_CULL_VIEWS = ("final", "single", "multiple", "ambient", "cloud-light", "a
 class CloudsPass(Pass):
     """The ray march, into this frame's slot of the temporal window (colour and depth). It draws its
     target as cells (render/clouds_cells.vert) and leaves out those whose rays all meet the ground before
-    the layer, clearing the target first to what the march writes there."""
+    the layer, clearing the target first to what the march writes there.
+
+    With :attr:`ms_basis` (``playground train-ms``'s renders) ``ms_model = table`` writes three of the
+    table's basis functions, one a channel, in place of the table's light (render/ms_table.py)."""
+
+    ms_basis = False
 
     def extra_defines(self, values: Mapping[str, Any], frame: Frame | None = None) -> dict[str, int]:
         return {"TEMPORAL_UPSCALE": int(upscaling(values)), **upscale_defines(), **SKIP_MAJORANT.defines(),
                 **light_volume_defines(), "CLOUD_CELL": CLOUD_CELL, "GROUND_CULL": int(self.ground_cull(values)),
-                **super().extra_defines(values, frame)}
+                **table_defines(), "MS_TABLE_BASIS": int(self.ms_basis), **super().extra_defines(values, frame)}
+
+    def extra_uniforms(self, renderer: FrameHost, frame: Frame, first_unit: int) -> dict[str, Any]:
+        return {"u_luminanceWeights": tuple(float(w) for w in LUMINANCE)} if self.ms_basis else {}
 
     @staticmethod
     def ground_cull(values: Mapping[str, Any]) -> bool:

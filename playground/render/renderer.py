@@ -136,7 +136,7 @@ class Renderer:
         self.programs = ProgramCache(self.ctx, tuple(Path(r) for r in self.roots) + (self.glsl_root,),
                                      virtual={"params.glsl": schema.params_glsl()}, validate=self.validate)
         self._states = ProgramStates(self.ctx)
-        self._scene = SceneTextures(self.ctx)
+        self._scene = SceneTextures(self.ctx, glsl_root=self.glsl_root)
         self._targets = Targets(self.ctx)
         self._window = TemporalWindow(self._targets)
 
@@ -148,6 +148,12 @@ class Renderer:
         """Paint coverage and type onto the weather map (a layer of :mod:`playground.world.paint`; None: none).
         The array is copied: a later change of it needs another call."""
         self._scene.set_paint(layer)
+
+    def set_ms_basis(self, table: np.ndarray | None) -> None:
+        """Render ``ms_model = table`` with ``table`` ((n_mu, n_coverage, n_below, n_sun, 3)) as three basis functions,
+        one a channel weighed by the sunlight's luminance (playground train-ms); None: the model's own table."""
+        self._scene.set_ms_override(table)
+        self.pass_named("clouds").ms_basis = table is not None
 
     @property
     def paint(self) -> np.ndarray | None:

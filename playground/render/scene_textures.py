@@ -1,6 +1,7 @@
 """The textures a frame starts from that no pass draws: the baked noise volumes and weather map
-(:mod:`playground.render.noise`, rebaked when their parameters change), the jitter's blue noise, and the
-painted layer (:mod:`playground.world.paint`). The renderer publishes them under fixed names with a
+(:mod:`playground.render.noise`, rebaked when their parameters change), the jitter's blue noise, the
+painted layer (:mod:`playground.world.paint`) and the multiple-scattering table
+(:mod:`playground.render.ms_table`, read again when its file is saved). The renderer publishes them under fixed names with a
 version each, so that a cached pass that reads one runs again when it changes."""
 
 from __future__ import annotations
@@ -11,8 +12,12 @@ from typing import Any, Mapping
 import moderngl
 import numpy as np
 
-from . import bluenoise
-from .. import schema
+import sys
+from pathlib import Path
+
+from . import bluenoise, ms_table
+from .. import GLSL_ROOT, schema
+from ..errors import PlaygroundError
 from .noise import NoiseTextures
 from ..world.land import land_map
 
@@ -40,11 +45,20 @@ class SceneTextures:
     _land_texture: moderngl.Texture | None = None
     _land_key: tuple | None = None
     _land_version: int = 0
+    #: the shader library whose ms_table.json the table is read from
+    glsl_root: Path = GLSL_ROOT
+    #: a table the host set in place of the file's (the fit's basis: three channels), or None
+    ms_override: np.ndarray | None = None
+    _ms_texture: moderngl.Texture | None = None
+    _ms_key: tuple | None = None
+    _ms_version: int = 0
+    _ms_override_count: int = 0
 
     def prepare(self, values: Mapping[str, Any]) -> None:
         """Bake the noise for ``values`` where its parameters changed, the land map where the ground or its
         seed did, and the blue noise once."""
         self._prepare_land(values)
+        self._prepare_ms_table(values)
         key = schema.bake_key(values)
         if key != self._noise_key:
             if self.noise is not None:
@@ -75,6 +89,47 @@ class SceneTextures:
         self._land_key = key
         self._land_version += 1
 
+    def _prepare_ms_table(self, values: Mapping[str, Any]) -> None:
+        """The table of ``ms_model = table``: the override, else the library's file, read again when it
+        changes on disk (a broken save keeps the last good table, with one line on stderr); for the other
+        models, which read none, one zero texel a corner."""
+        path = self.glsl_root / ms_table.TABLE_FILE
+        if self.ms_override is not None:
+            key: tuple = ("override", self._ms_override_count)
+        elif values["ms_model"] == "table":
+            try:
+                stat = path.stat()
+            except OSError:
+                raise PlaygroundError(f"ms_model = table: no table at {path} (playground train-ms writes one)") from None
+            key = ("file", str(path), stat.st_mtime_ns, stat.st_size)
+        else:
+            key = ("none",)
+        if key == self._ms_key:
+            return
+        if key[0] == "override":
+            data, channels = self.ms_override, self.ms_override.shape[-1]
+        elif key[0] == "file":
+            try:
+                data, channels = ms_table.Table.read(path).values, 1
+            except PlaygroundError as e:
+                if self._ms_texture is None or self._ms_key[0] != "file":
+                    raise
+                print(f"{e}; keeping the last good table", file=sys.stderr)
+                self._ms_key = key
+                return
+        else:
+            data, channels = np.zeros((*ms_table.SHAPE[:2], 2, 2), np.float32), 1
+        if self._ms_texture is not None:
+            self._ms_texture.release()
+        self._ms_texture = ms_table.texture(self.ctx, data, channels)
+        self._ms_key = key
+        self._ms_version += 1
+
+    def set_ms_override(self, table: np.ndarray | None) -> None:
+        """Read ``table`` ((n_mu, n_coverage, n_below, n_sun, 3) float) in place of the file's; None: the file again."""
+        self.ms_override = None if table is None else np.ascontiguousarray(table, np.float32).copy()
+        self._ms_override_count += 1
+
     def set_paint(self, layer: np.ndarray | None) -> None:
         """The painted layer (None: none). The array is copied: a later change of it needs another call."""
         self.paint = None if layer is None else np.ascontiguousarray(layer, np.uint8).copy()
@@ -99,14 +154,15 @@ class SceneTextures:
         versions = {name: self._noise_version for name in textures}
         textures["weather.paint"], versions["weather.paint"] = self._paint_layer(), self._paint_version
         textures["ground.land"], versions["ground.land"] = self._land_texture, self._land_version
+        textures["ms_table"], versions["ms_table"] = self._ms_texture, self._ms_version
         return textures, versions
 
     def release(self) -> None:
-        for tex in (self._blue_noise, self._paint_texture, self._land_texture):
+        for tex in (self._blue_noise, self._paint_texture, self._land_texture, self._ms_texture):
             if tex is not None:
                 tex.release()
-        self._blue_noise = self._paint_texture = self._land_texture = None
-        self._land_key = None
+        self._blue_noise = self._paint_texture = self._land_texture = self._ms_texture = None
+        self._land_key = self._ms_key = None
         if self.noise is not None:
             self.noise.release()
         self.noise = self._noise_key = None

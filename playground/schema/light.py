@@ -40,8 +40,9 @@ PARAMS: tuple[Param, ...] = (
     param("ms_model", "choice", "wrenninge", "lighting",
        "Multiple scattering: Wrenninge's octaves as they are; (slab) their orders i >= 1 scaled by the diffuse "
        "albedo of a slab as thick as the ray's cloud, so thin cloud lets them escape; (escape) octave i weighed by "
-       "the chance P^i that its light meets the ray's cloud again i times.", kind="define",
-       choices=("wrenninge", "slab", "escape"), requires={"ms_octaves": (2, 3, 4, 5, 6, 7, 8)}),
+       "the chance P^i that its light meets the ray's cloud again i times; (table) single scattering and a table of the "
+       "higher orders fitted to the path-traced truth over many scenes (playground train-ms).", kind="define",
+       choices=("wrenninge", "slab", "escape", "table"), requires={"ms_octaves": (2, 3, 4, 5, 6, 7, 8)}),
     param("ms_slab_depth", "float", 5.0, "lighting",
        "Optical thickness at which the slab's albedo tau / (tau + D) is one half (two-stream: D = 2 / (1 - g)).",
        0.0, 50.0, requires={"ms_model": ("slab",)}),
