@@ -173,7 +173,10 @@ def smoothness(shape: Sequence[int]) -> np.ndarray:
 
 def solve(scenes: Sequence[SceneData], shape, lam: float) -> np.ndarray:
     """The non-negative table values of least error over ``scenes`` (the module's objective)."""
-    from scipy.optimize import nnls
+    try:
+        from scipy.optimize import nnls
+    except ImportError:
+        raise PlaygroundError("train-ms: scipy is not installed (pip install 'cloud-playground[train]')") from None
 
     rows, target = [], []
     for s in scenes:
