@@ -41,6 +41,7 @@
 #include "../lighting/light_beyond_march.glsl"
 #include "../lighting/cloud_phase.glsl"
 #include "../lighting/multiple_scattering.glsl"
+#include "../lighting/ms_table.glsl"
 #include "../lighting/ambient.glsl"
 #include "../lighting/light_sources.glsl"
 #include "../lighting/integration.glsl"

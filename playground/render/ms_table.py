@@ -1,7 +1,7 @@
 """``ms_model = table``: the higher orders of scattering as a table fitted to the path-traced truth.
 
 At a lit sample the clouds pass adds, beside single scattering, ``sigma_s rho E M(tau_sun, tau_below;
-mu_sun, coverage)`` (``glsl/lighting/multiple_scattering.glsl``): ``E`` the sunlight that reaches the
+mu_sun, coverage)`` (``glsl/lighting/ms_table.glsl``): ``E`` the sunlight that reaches the
 layer, ``tau_sun`` the optical depth toward the sun, ``tau_below`` the optical depth on the same line past
 the sample (the cloud shadow map's), ``mu_sun`` the sine of the sun's elevation and ``coverage`` the
 global coverage, both the same along a ray. ``M`` is a table of nodes on four axes: the depths mapped onto

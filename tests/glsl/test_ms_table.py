@@ -1,4 +1,4 @@
-"""ms_model = table: the shader's table (lighting/multiple_scattering.glsl's msTable) against its numpy
+"""ms_model = table: the shader's table (lighting/ms_table.glsl's msTable) against its numpy
 evaluation (playground/render/ms_table.py), for a random table and for the committed model; and the
 premise of playground train-ms, that the clouds pass's light with a table is the sum of its basis
 functions' renders weighed by the table's values."""
@@ -12,10 +12,7 @@ from playground import GLSL_ROOT
 from playground.render import ms_table
 from playground.truth.compare import luminance
 
-from helpers import FIXTURES
 from helpers.render import fast_values, renderer
-
-TESTS_GLSL = FIXTURES / "glsl"
 
 
 def inputs(n: int = 400, seed: int = 3):
@@ -32,8 +29,8 @@ def inputs(n: int = 400, seed: int = 3):
 def shader_table(probe, ctx, table: np.ndarray, tau_sun, tau_below, mu, coverage) -> np.ndarray:
     tex = ms_table.texture(ctx, table)
     try:
-        return probe("msTable(msTableSlices(mu, coverage), tauSun, tauBelow).r", includes=["octaves_hg.glsl"],
-                     include_dirs=[TESTS_GLSL], uniforms={"u_octaveTestG": 0.5}, textures={"u_msTable": tex},
+        return probe("msTable(msTableSlices(mu, coverage), tauSun, tauBelow).r", includes=["lighting/ms_table.glsl"],
+                     textures={"u_msTable": tex},
                      defines=ms_table.table_defines(), tauSun=tau_sun, tauBelow=tau_below, mu=mu,
                      coverage=coverage).astype(np.float64)
     finally:
@@ -68,7 +65,7 @@ def test_the_committed_table_in_the_shader_is_its_numpy_evaluation(probe, ctx):
     assert np.mean(np.abs(got - swapped)) > 0.02 * span
 
 
-def test_the_tables_light_is_the_sum_of_its_basis_renders(tmp_path):
+def test_the_tables_light_is_the_sum_of_its_basis_renders(tmp_path, capsys):
     """What train-ms fits: the model's light with table W is sum_k W_k B_k, B_k the render of node k alone."""
     import shutil
 
@@ -87,10 +84,15 @@ def test_the_tables_light_is_the_sum_of_its_basis_renders(tmp_path):
     shutil.copytree(GLSL_ROOT, library)
     (library / ms_table.TABLE_FILE).write_bytes(ms_table.Table(table, {}).write_json())
     r = Renderer(context(), glsl_root=library)
+    view = {**values, **CONVERGED_MARCH, "view": "multiple", "light_sources": "sun", "taa_frames": BASIS_FRAMES}
     try:
-        r.render_converged({**values, **CONVERGED_MARCH, "view": "multiple", "light_sources": "sun",
-                            "taa_frames": BASIS_FRAMES}, size)
+        r.render_converged(view, size)
         whole = luminance(r.read_float("resolved"))
+        # A broken save of the table (a hand edit, a half-written file) keeps the last good one, in one line.
+        (library / ms_table.TABLE_FILE).write_text('{"shape": [3, 3, 4, 8], "values": [')
+        r.render_converged(view, size)
+        np.testing.assert_array_equal(luminance(r.read_float("resolved")), whole)
+        assert "ms_table.json: not a multiple-scattering table" in capsys.readouterr().err
     finally:
         r.release()
     from playground.truth.train_ms import ray_weights
