@@ -3,6 +3,7 @@ defaults, in one process, interleaved, each case a renderer of its own with its 
 
     taskset -c 0 env LP_NUM_THREADS=1 python3 benchmarks/default_cost.py [--preset NAME] [--rounds N]
     python3 benchmarks/default_cost.py --moving --size 1280x720 --level -1   # the window's coarsest level, moving
+    python3 benchmarks/default_cost.py --set ms_model=table   # "old" the preset as it is, "new" with the values
 
 "old" is the preset with ``light_volume`` off (the default before it was on: CHANGELOG.md), "+space" with
 ``space_skipping`` on besides (which measured no gain here and stays off), "new" the preset as it is;
@@ -45,7 +46,12 @@ def main() -> int:
     parser.add_argument("--size", default="640x360")
     parser.add_argument("--moving", action="store_true", help="orbit the camera a quarter of a degree a frame")
     parser.add_argument("--level", type=int, default=0, help="the frame budget's level (0: the values' own)")
+    parser.add_argument("--set", nargs="+", metavar="NAME=VALUE",
+                        help="measure the preset as it is (old) against it with these values (new)")
     args = parser.parse_args()
+    if args.set:
+        CASES.clear()
+        CASES.update({"old": {}, "new": schema.parse_assignments(args.set)})
     window = parse_size(args.size)
     ctx = context()
     base = presets.values_for(args.preset)
