@@ -34,6 +34,25 @@ def jendersie_deon_parameters(d_um: float) -> tuple[float, float, float, float]:
             math.exp(3.62489 - 8.29288 / (d + 5.52825)), math.exp(-0.599085 / (d - 0.641583) - 0.665888))
 
 
+def draine_asymmetry(g: float, alpha: float) -> float:
+    """<cos theta> of Draine's phase function (Draine 2003, ApJ 598, eq. 6)."""
+    return g * (1 + alpha * (3 + 2 * g * g) / 5) / (1 + alpha * (1 + 2 * g * g) / 3)
+
+
+def asymmetry(values: Mapping[str, Any]) -> float:
+    """g = <cos theta> of the phase function the renderer uses for these values (each lobe's, weighed)."""
+    choice = values["phase_function"]
+    if choice == "hg":
+        return float(values["hg_g"])
+    if choice == "two-lobe-hg":
+        w = values["hg_back_weight"]
+        return float((1 - w) * values["hg_g"] + w * values["hg_back_g"])
+    if choice == "draine":
+        return float(draine_asymmetry(values["draine_g"], values["draine_alpha"]))
+    g_hg, g_d, alpha, w = jendersie_deon_parameters(values["droplet_diameter"])
+    return float((1 - w) * g_hg + w * draine_asymmetry(g_d, alpha))
+
+
 def phase_value(values: Mapping[str, Any], mu: np.ndarray) -> np.ndarray:
     """The phase function the renderer uses (``cloudPhase`` at octave 0) for these values."""
     choice = values["phase_function"]

@@ -295,7 +295,7 @@ void main() {
     rayLight.sunTop = vec3(0.0);
 #endif
 #if TABLE_ORDERS
-    raySlices = msTableSlices(sunDir.y, u_coverage);
+    raySlices = msTableSlices(sunDir.y, u_coverage, u_msPhaseAsymmetry);
 #endif
     float along = segmentFraction(noise.z);  // where inside each step this frame samples
 

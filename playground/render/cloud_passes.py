@@ -13,6 +13,7 @@ from typing import Any, Mapping
 import moderngl
 
 from ..gpu.passes import Pass
+from ..phase import asymmetry
 from ..schema import CLOUD_CELL, MAX_TAA_FRAMES
 from .frame import Frame, FrameHost
 from .light_volume import light_volume_defines
@@ -42,7 +43,8 @@ class CloudsPass(Pass):
                 **table_defines(), "MS_TABLE_BASIS": int(self.ms_basis), **super().extra_defines(values, frame)}
 
     def extra_uniforms(self, renderer: FrameHost, frame: Frame, first_unit: int) -> dict[str, Any]:
-        return {"u_luminanceWeights": tuple(float(w) for w in LUMINANCE)} if self.ms_basis else {}
+        table = {"u_msPhaseAsymmetry": asymmetry(frame.values)} if frame.values["ms_model"] == "table" else {}
+        return {**table, "u_luminanceWeights": tuple(float(w) for w in LUMINANCE)} if self.ms_basis else table
 
     @staticmethod
     def ground_cull(values: Mapping[str, Any]) -> bool:

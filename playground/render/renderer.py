@@ -150,7 +150,7 @@ class Renderer:
         self._scene.set_paint(layer)
 
     def set_ms_basis(self, table: np.ndarray | None) -> None:
-        """Render ``ms_model = table`` with ``table`` ((n_mu, n_coverage, n_below, n_sun, 3)) as three basis functions,
+        """Render ``ms_model = table`` with ``table`` ((n_mu, n_coverage, n_g, n_below, n_sun, 3)) as three basis functions,
         one a channel weighed by the sunlight's luminance (playground train-ms); None: the model's own table."""
         self._scene.set_ms_override(table)
         self.pass_named("clouds").ms_basis = table is not None

@@ -118,7 +118,7 @@ class SceneTextures:
                 self._ms_key = key
                 return
         else:
-            data, channels = np.zeros((*ms_table.SHAPE[:2], 2, 2), np.float32), 1
+            data, channels = np.zeros((*ms_table.SHAPE[:3], 2, 2), np.float32), 1
         if self._ms_texture is not None:
             self._ms_texture.release()
         self._ms_texture = ms_table.texture(self.ctx, data, channels)
@@ -126,7 +126,7 @@ class SceneTextures:
         self._ms_version += 1
 
     def set_ms_override(self, table: np.ndarray | None) -> None:
-        """Read ``table`` ((n_mu, n_coverage, n_below, n_sun, 3) float) in place of the file's; None: the file again."""
+        """Read ``table`` ((n_mu, n_coverage, n_g, n_below, n_sun, 3) float) in place of the file's; None: the file again."""
         self.ms_override = None if table is None else np.ascontiguousarray(table, np.float32).copy()
         self._ms_override_count += 1
 

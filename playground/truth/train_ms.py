@@ -2,12 +2,12 @@
 truth set's training scenes, and judged on its held-out scenes.
 
 The table's light at a pixel is linear in the table's nodes: the march sums, over its samples,
-``T sigma_s rho E M(tau_sun, tau_below; mu_sun, coverage)``, and M is multilinear between nodes. The two
+``T sigma_s rho E M(tau_sun, tau_below; mu_sun, coverage, g)``, and M is multilinear between nodes. The two
 depths vary along a ray, so each of their nodes' share of every pixel is an image of its own: the clouds
 pass renders them three at a time, one a channel, with a table that holds a 1 at three nodes (in every
-layer) and 0 elsewhere (``Renderer.set_ms_basis``), weighed by the sunlight's luminance. mu_sun and the
-coverage are a scene's own, so a node of theirs weighs those images by its hat weight at the scene's
-values: B_k. With those, the real-time terms the table does not touch (single scattering: S; the
+layer) and 0 elsewhere (``Renderer.set_ms_basis``), weighed by the sunlight's luminance. mu_sun, the
+coverage and g are a scene's own, so a node of theirs weighs those images by its hat weight at the
+scene's values: B_k. With those, the real-time terms the table does not touch (single scattering: S; the
 sky's ambient term: A) and the truth's terms, the fit is
 
     min_{w >= 0}  sum_scenes  1/n_j sum_blocks ((S + sum_k w_k B_k - T_sun) / mean(T_final))^2
@@ -39,6 +39,7 @@ import numpy as np
 from .. import __version__, schema
 from ..errors import PlaygroundError
 from ..files import atomic_write, display_path
+from ..phase import asymmetry
 from ..render import ms_table
 from .compare import CLOUD_TRANSMITTANCE, CONVERGED_MARCH, _resolved, block_means, luminance
 
@@ -66,7 +67,7 @@ def scene_features(renderer, values: Mapping[str, Any], size, shape=ms_table.SHA
     "basis" (K, h, w), the light of depth node k (below, sun) with M = 1 there and 0 elsewhere (BASIS_FRAMES)."""
     table = {**values, "ms_model": "table"}
     default = {**values, "ms_model": "wrenninge"}
-    depths = shape[2:]
+    depths = shape[3:]
     count = int(np.prod(depths))
     basis = []
     try:
@@ -80,7 +81,7 @@ def scene_features(renderer, values: Mapping[str, Any], size, shape=ms_table.SHA
             onehot = np.zeros((count, 3), np.float32)
             for c in range(min(3, count - first)):
                 onehot[first + c, c] = 1.0
-            renderer.set_ms_basis(np.broadcast_to(onehot.reshape(1, 1, *depths, 3), (*shape[:2], *depths, 3)))
+            renderer.set_ms_basis(np.broadcast_to(onehot.reshape(1, 1, 1, *depths, 3), (*shape[:3], *depths, 3)))
             image = _rt(renderer, {**values, "ms_model": "table", "taa_frames": BASIS_FRAMES}, size, view="multiple",
                         light_sources="sun")
             basis += [image[..., c] for c in range(min(3, count - first))]
@@ -106,7 +107,7 @@ def cached_features(renderer, values, size, folder: Path, shape=ms_table.SHAPE) 
     h, w = int(size[1]), int(size[0])
     image = Expect((h, w), None)
     expect = {"single": image, "sky": image, "octaves": image, "alpha": image,
-              "basis": Expect((int(np.prod(shape[2:])), h, w), "float32")}
+              "basis": Expect((int(np.prod(shape[3:])), h, w), "float32")}
     return cached_entry(folder / f"{cache_key('ms-features', key)}.npz", key, expect,
                         lambda: scene_features(renderer, values, size, shape))
 
@@ -133,10 +134,12 @@ class SceneData:
 
 
 def ray_weights(values: Mapping[str, Any], shape=ms_table.SHAPE) -> np.ndarray:
-    """(n_mu, n_coverage): the scene's hat weights on the table's mu_sun and coverage nodes, as the shader's
-    msTableSlices finds them (mu_sun the sine of the sun's elevation)."""
-    x = ms_table.coordinates(0.0, 0.0, np.sin(np.radians(float(values["sun_elevation"]))), float(values["coverage"]))
-    return np.outer(ms_table.node_weights(x[0], shape[0]), ms_table.node_weights(x[1], shape[1]))
+    """(n_mu, n_coverage, n_g): the scene's hat weights on the table's scene-wide nodes, as the shader's
+    msTableSlices finds them (mu_sun the sine of the sun's elevation, g the phase function's asymmetry)."""
+    x = ms_table.coordinates(0.0, 0.0, np.sin(np.radians(float(values["sun_elevation"]))), float(values["coverage"]),
+                             asymmetry(values))
+    w = [ms_table.node_weights(x[k], shape[k]) for k in range(3)]
+    return np.einsum("a,b,c->abc", *w)
 
 
 def scene_data(name: str, split: str, values: Mapping[str, Any], features: Mapping[str, np.ndarray],
@@ -326,8 +329,9 @@ def run_train_ms(args) -> int:
     manifest = {"set": display_path(folder), **options, "version": __version__,
                 "axes": {"mu_sun": {"nodes": table.shape[0], "range": [0.0, 1.0]},
                          "coverage": {"nodes": table.shape[1], "range": [ms_table.COVERAGE_MIN, 1.0]},
-                         "tau_below": {"nodes": table.shape[2], "scale": ms_table.SCALES[1]},
-                         "tau_sun": {"nodes": table.shape[3], "scale": ms_table.SCALES[0]}},
+                         "g": {"nodes": table.shape[2], "range": [ms_table.G_MIN, 1.0]},
+                         "tau_below": {"nodes": table.shape[3], "scale": ms_table.SCALES[1]},
+                         "tau_sun": {"nodes": table.shape[4], "scale": ms_table.SCALES[0]}},
                 **{k: v for k, v in report.items() if k not in ("training", "held-out")},
                 **{split: report[split]["table"] for split in ("training", "held-out")},
                 "wrenninge": {split: report[split]["wrenninge"] for split in ("training", "held-out")}}

@@ -17,22 +17,22 @@ from helpers.render import fast_values, renderer
 
 def inputs(n: int = 400, seed: int = 3):
     """Optical depths over the axes' whole range (0 to 500, log-spaced, the ends among them), the sun's
-    height and the coverage over theirs and past them (clamped)."""
+    height, the coverage and g over theirs and past them (clamped)."""
     rng = np.random.default_rng(seed)
     ends = np.array([[0.0, 0.0, 500.0, 0.0], [0.0, 500.0, 0.0, 0.0]])
     taus = [np.concatenate([e, np.exp(rng.uniform(np.log(0.01), np.log(500.0), n - 4))]) for e in ends]
     mu = np.concatenate([[0.0, 1.0, 0.5, 0.25], rng.uniform(-0.1, 1.0, n - 4)])
     coverage = np.concatenate([[0.25, 1.0, 0.1, 0.625], rng.uniform(0.0, 1.0, n - 4)])
-    return tuple(x.astype(np.float32) for x in (*taus, mu, coverage))
+    g = np.concatenate([[0.3, 1.0, 0.0, 0.65], rng.uniform(0.0, 1.0, n - 4)])
+    return tuple(x.astype(np.float32) for x in (*taus, mu, coverage, g))
 
 
-def shader_table(probe, ctx, table: np.ndarray, tau_sun, tau_below, mu, coverage) -> np.ndarray:
+def shader_table(probe, ctx, table: np.ndarray, tau_sun, tau_below, mu, coverage, g) -> np.ndarray:
     tex = ms_table.texture(ctx, table)
     try:
-        return probe("msTable(msTableSlices(mu, coverage), tauSun, tauBelow).r", includes=["lighting/ms_table.glsl"],
-                     textures={"u_msTable": tex},
-                     defines=ms_table.table_defines(), tauSun=tau_sun, tauBelow=tau_below, mu=mu,
-                     coverage=coverage).astype(np.float64)
+        return probe("msTable(msTableSlices(mu, coverage, g), tauSun, tauBelow).r", includes=["lighting/ms_table.glsl"],
+                     textures={"u_msTable": tex}, defines=ms_table.table_defines(), tauSun=tau_sun,
+                     tauBelow=tau_below, mu=mu, coverage=coverage, g=g).astype(np.float64)
     finally:
         tex.release()
 
@@ -46,8 +46,8 @@ def test_the_shaders_table_is_the_numpy_one(probe, ctx):
     # llvmpipe filters in float: 1e-6 at most here. A GPU's filter weighs with 8 bits (1/256 of a node's step).
     np.testing.assert_allclose(got, want, atol=5e-3)
     # The nearest wrong code, the table read with the depth below for the sun's: far off.
-    tau_sun, tau_below, mu, coverage = args
-    swapped = ms_table.evaluate(table, tau_below, tau_sun, mu, coverage)
+    tau_sun, tau_below, *rest = args
+    swapped = ms_table.evaluate(table, tau_below, tau_sun, *rest)
     assert np.mean(np.abs(got - swapped)) > 0.05
 
 
@@ -60,8 +60,8 @@ def test_the_committed_table_in_the_shader_is_its_numpy_evaluation(probe, ctx):
     want = ms_table.evaluate(table.values, *args)
     span = float(table.values.max())
     np.testing.assert_allclose(got, want, atol=5e-3 * span)
-    tau_sun, tau_below, mu, coverage = args
-    swapped = ms_table.evaluate(table.values, tau_below, tau_sun, mu, coverage)
+    tau_sun, tau_below, *rest = args
+    swapped = ms_table.evaluate(table.values, tau_below, tau_sun, *rest)
     assert np.mean(np.abs(got - swapped)) > 0.02 * span
 
 
@@ -89,7 +89,7 @@ def test_the_tables_light_is_the_sum_of_its_basis_renders(tmp_path, capsys):
         r.render_converged(view, size)
         whole = luminance(r.read_float("resolved"))
         # A broken save of the table (a hand edit, a half-written file) keeps the last good one, in one line.
-        (library / ms_table.TABLE_FILE).write_text('{"shape": [3, 3, 4, 8], "values": [')
+        (library / ms_table.TABLE_FILE).write_text('{"shape": [3, 3, 3, 4, 8], "values": [')
         r.render_converged(view, size)
         np.testing.assert_array_equal(luminance(r.read_float("resolved")), whole)
         assert "ms_table.json: not a multiple-scattering table" in capsys.readouterr().err
@@ -97,7 +97,7 @@ def test_the_tables_light_is_the_sum_of_its_basis_renders(tmp_path, capsys):
         r.release()
     from playground.truth.train_ms import ray_weights
 
-    depths = np.tensordot(ray_weights(values), table, axes=2)  # the scene's blend of the layers: (below, sun)
+    depths = np.tensordot(ray_weights(values), table, axes=3)  # the scene's blend of the layers: (below, sun)
     summed = np.tensordot(depths.ravel(), features["basis"], axes=1)
     assert whole.max() > 0
     np.testing.assert_allclose(summed, whole, rtol=1e-3, atol=1e-4 * whole.max())
@@ -111,6 +111,6 @@ def test_a_broken_table_file_names_the_file(tmp_path):
     from playground.errors import PlaygroundError
 
     bad = tmp_path / "ms_table.json"
-    bad.write_text('{"shape": [3, 3, 4, 8], "values": [1, 2]}')
+    bad.write_text('{"shape": [3, 3, 3, 4, 8], "values": [1, 2]}')
     with pytest.raises(PlaygroundError, match="ms_table.json: not a multiple-scattering table"):
         ms_table.Table.read(bad)

@@ -4,6 +4,7 @@ the table back, and judges held-out scenes by compare's measure."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from playground.render import ms_table
 from playground.truth import train_ms
@@ -72,9 +73,32 @@ def test_each_scene_weighs_alike_whatever_its_brightness():
 
 
 def test_the_scenes_own_weights_are_the_shaders_slices():
-    """ray_weights: the (mu_sun, coverage) nodes' hat weights, mu_sun the sine of the sun's elevation."""
-    w = train_ms.ray_weights({"sun_elevation": 30.0, "coverage": 0.625})
-    assert w.shape == ms_table.SHAPE[:2]
-    np.testing.assert_allclose(w, [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]], atol=1e-12)
-    w = train_ms.ray_weights({"sun_elevation": 90.0, "coverage": 0.1})  # clamped to the table's ends
-    np.testing.assert_allclose(w[-1, 0], 1.0)
+    """ray_weights: the (mu_sun, coverage, g) nodes' hat weights, mu_sun the sine of the sun's elevation and g
+    the phase function's asymmetry."""
+    from playground import schema
+
+    values = schema.override(schema.defaults(), {"sun_elevation": 30.0, "coverage": 0.625, "phase_function": "hg",
+                                                 "hg_g": 0.65}, "test")
+    w = train_ms.ray_weights(values)
+    assert w.shape == ms_table.SHAPE[:3]
+    want = np.zeros(ms_table.SHAPE[:3])
+    want[1, 1, 1] = 1.0
+    np.testing.assert_allclose(w, want, atol=1e-12)
+    w = train_ms.ray_weights({**values, "sun_elevation": 90.0, "coverage": 0.1, "hg_g": 0.2})  # clamped to the ends
+    np.testing.assert_allclose(w[-1, 0, 0], 1.0)
+
+
+def test_the_asymmetry_is_the_phase_functions_mean_cosine():
+    """playground.phase.asymmetry (the table's g) against the phase function integrated, for each choice."""
+    from playground import schema
+    from playground.phase import asymmetry, phase_value
+
+    # the forward peaks (Jendersie-d'Eon's g_HG reaches 0.996) need a grid that is fine toward mu = 1
+    mu = np.unique(np.concatenate([np.linspace(-1.0, 0.9, 20001), 1.0 - np.geomspace(0.1, 1e-12, 40001), [1.0]]))
+    for changes in ({"phase_function": "hg"}, {"phase_function": "two-lobe-hg"}, {"phase_function": "draine"},
+                    {"phase_function": "jendersie-deon", "droplet_diameter": 8.0},
+                    {"phase_function": "jendersie-deon", "droplet_diameter": 25.0}):
+        values = schema.override(schema.defaults(), changes, "test")
+        p = phase_value(values, mu)
+        mean = np.trapezoid(p * mu, mu) / np.trapezoid(p, mu)
+        assert asymmetry(values) == pytest.approx(mean, abs=2e-4), changes
