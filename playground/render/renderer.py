@@ -155,6 +155,11 @@ class Renderer:
         self._scene.set_ms_override(table)
         self.pass_named("clouds").ms_basis = table is not None
 
+    def set_ms_table_file(self, path: Path | None) -> None:
+        """Read ``ms_model = table``'s table from ``path`` (a fit of one's own, ``playground train-ms --out``);
+        None: the shader library's ``lighting/ms_table.json``. Read again whenever the file changes."""
+        self._scene.ms_table_file = None if path is None else Path(path)
+
     @property
     def paint(self) -> np.ndarray | None:
         """The painted layer the frames use (None: nothing painted)."""

@@ -47,6 +47,8 @@ class SceneTextures:
     _land_version: int = 0
     #: the shader library whose ms_table.json the table is read from
     glsl_root: Path = GLSL_ROOT
+    #: the table's file in place of the library's (None: the library's)
+    ms_table_file: Path | None = None
     #: a table the host set in place of the file's (the fit's basis: three channels), or None
     ms_override: np.ndarray | None = None
     _ms_texture: moderngl.Texture | None = None
@@ -93,7 +95,7 @@ class SceneTextures:
         """The table of ``ms_model = table``: the override, else the library's file, read again when it
         changes on disk (a broken save keeps the last good table, with one line on stderr); for the other
         models, which read none, one zero texel a corner."""
-        path = self.glsl_root / ms_table.TABLE_FILE
+        path = Path(self.ms_table_file) if self.ms_table_file is not None else self.glsl_root / ms_table.TABLE_FILE
         if self.ms_override is not None:
             key: tuple = ("override", self._ms_override_count)
         elif values["ms_model"] == "table":

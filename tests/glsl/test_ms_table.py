@@ -67,10 +67,6 @@ def test_the_committed_table_in_the_shader_is_its_numpy_evaluation(probe, ctx):
 
 def test_the_tables_light_is_the_sum_of_its_basis_renders(tmp_path, capsys):
     """What train-ms fits: the model's light with table W is sum_k W_k B_k, B_k the render of node k alone."""
-    import shutil
-
-    from playground.probe import context
-    from playground.render.renderer import Renderer
     from playground.truth.compare import CONVERGED_MARCH
     from playground.truth.train_ms import BASIS_FRAMES, scene_features
 
@@ -79,22 +75,22 @@ def test_the_tables_light_is_the_sum_of_its_basis_renders(tmp_path, capsys):
     features = scene_features(renderer(), values, size)
     rng = np.random.default_rng(2)
     table = rng.uniform(0.0, 0.5, ms_table.SHAPE).astype(np.float32)
-    # The model's own path: the table read from a copy of the library, times the sunlight's colour.
-    library = tmp_path / "glsl"
-    shutil.copytree(GLSL_ROOT, library)
-    (library / ms_table.TABLE_FILE).write_bytes(ms_table.Table(table, {}).write_json())
-    r = Renderer(context(), glsl_root=library)
+    # The model's own path: the table read from a file of its own, times the sunlight's colour.
+    path = tmp_path / "ms_table.json"
+    path.write_bytes(ms_table.Table(table, {}).write_json())
+    r = renderer()
+    r.set_ms_table_file(path)
     view = {**values, **CONVERGED_MARCH, "view": "multiple", "light_sources": "sun", "taa_frames": BASIS_FRAMES}
     try:
         r.render_converged(view, size)
         whole = luminance(r.read_float("resolved"))
         # A broken save of the table (a hand edit, a half-written file) keeps the last good one, in one line.
-        (library / ms_table.TABLE_FILE).write_text('{"shape": [3, 3, 3, 4, 8], "values": [')
+        path.write_text('{"shape": [3, 3, 3, 4, 8], "values": [')
         r.render_converged(view, size)
         np.testing.assert_array_equal(luminance(r.read_float("resolved")), whole)
         assert "ms_table.json: not a multiple-scattering table" in capsys.readouterr().err
     finally:
-        r.release()
+        r.set_ms_table_file(None)
     from playground.truth.train_ms import ray_weights
 
     depths = np.tensordot(ray_weights(values), table, axes=3)  # the scene's blend of the layers: (below, sun)
