@@ -41,6 +41,7 @@ from ..errors import PlaygroundError
 from ..files import atomic_write, display_path
 from ..phase import asymmetry
 from ..render import ms_table
+from ..render.sources import host_hash
 from .compare import CLOUD_TRANSMITTANCE, CONVERGED_MARCH, _resolved, block_means, luminance
 
 #: compare's 16x16 blocks at 160x90 are 8x8 at the truth set's 80x45: the block is the view's 1/10 in width
@@ -92,12 +93,14 @@ def scene_features(renderer, values: Mapping[str, Any], size, shape=ms_table.SHA
 
 
 def features_key(renderer, values: Mapping[str, Any], size, shape) -> dict:
+    """What a scene's images are a function of: the values, the size, the table's axes, the content of the
+    real-time shaders and the host's Python that makes their inputs (the version joins it in the cache)."""
     frames = [{**values, **CONVERGED_MARCH, "render_mode": "real-time", "view": v, "ms_model": m}
               for v, m in (("single", "table"), ("ambient", "table"), ("multiple", "wrenninge"), ("ambient", "wrenninge"),
                            ("multiple", "table"))]
     return {"name": "ms-features", "values": json.loads(json.dumps(dict(sorted(values.items())), default=str)),
             "size": list(size), "shape": list(shape), "axes": ms_table.table_defines(), "frames": BASIS_FRAMES,
-            "shaders": renderer.sources_hash(*frames)}
+            "shaders": renderer.sources_hash(*frames), "host": host_hash()}
 
 
 def cached_features(renderer, values, size, folder: Path, shape=ms_table.SHAPE) -> dict[str, np.ndarray]:
@@ -305,12 +308,13 @@ def run_train_ms(args) -> int:
     with headless_context(args.backend) as ctx:
         renderer = Renderer(ctx)
         try:
-            scenes, options = load_set(renderer, folder, progress)
-            bar.close()
+            try:
+                scenes, options = load_set(renderer, folder, progress)
+            finally:
+                bar.close()
             if args.judge:
                 judged = judge(renderer, scenes, options["size"], options["block"])
         finally:
-            bar.close()
             renderer.release()
     if args.judge:
         library = display_path(renderer.glsl_root / ms_table.TABLE_FILE)
