@@ -6,14 +6,13 @@ version each, so that a cached pass that reads one runs again when it changes.""
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Mapping
 
 import moderngl
 import numpy as np
-
-import sys
-from pathlib import Path
 
 from . import bluenoise, ms_table
 from .. import GLSL_ROOT, schema
